@@ -1,0 +1,98 @@
+# IsoPack: a LAMMPS plugin (isopackplugin.so), its unit tests and its LAMMPS integration tests.
+#
+#   cmake -S . -B build -DLAMMPS_SOURCE_DIR=<lammps>/ -DLAMMPS_BINARY_DIR=<folder of lmp, liblammps.so>
+#
+# The plugin is not linked to liblammps: its symbols resolve against the host at dlopen. It must be
+# compiled against the source tree of exactly the host's version (lammps-notes.md), which the
+# plugin checks again when it is loaded.
+cmake_minimum_required(VERSION 3.16)
+project(isopack VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(LAMMPS_SOURCE_DIR "" CACHE PATH "LAMMPS source tree (the folder holding src/ and cmake/)")
+set(LAMMPS_BINARY_DIR "" CACHE PATH "Folder holding the host's lmp and liblammps.so")
+set(LAMMPS_SIZES "smallbig" CACHE STRING "LAMMPS integer sizes of the host: smallbig, bigbig, smallsmall")
+option(ISOPACK_TESTS "Build the GoogleTest suites" ON)
+
+if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/src/version.h")
+  message(FATAL_ERROR "LAMMPS_SOURCE_DIR='${LAMMPS_SOURCE_DIR}' is not a LAMMPS source tree (no src/version.h)")
+endif()
+file(STRINGS "${LAMMPS_SOURCE_DIR}/src/version.h" lammps_version_line REGEX "LAMMPS_VERSION")
+string(REGEX REPLACE ".*\"(.*)\".*" "\\1" LAMMPS_BUILT_VERSION "${lammps_version_line}")
+message(STATUS "IsoPack: building against LAMMPS '${LAMMPS_BUILT_VERSION}' from ${LAMMPS_SOURCE_DIR}")
+string(TOUPPER "${LAMMPS_SIZES}" lammps_sizes_upper)
+
+find_package(MPI REQUIRED COMPONENTS CXX)
+
+# ---------------------------------------------------------------- the plugin
+# Styles are compiled once into an object library; the registration file (isopack_plugin.cpp) is
+# compiled per plugin module, so the test-only mismatched module costs one file.
+file(GLOB ISOPACK_STYLE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM ISOPACK_STYLE_SOURCES ${PROJECT_SOURCE_DIR}/src/isopack_plugin.cpp)
+add_library(isopack_styles OBJECT ${ISOPACK_STYLE_SOURCES})
+set_target_properties(isopack_styles PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+function(isopack_lammps_target target)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src ${LAMMPS_SOURCE_DIR}/src)
+  target_compile_definitions(${target} PRIVATE LAMMPS_${lammps_sizes_upper}
+    OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  target_link_libraries(${target} PRIVATE MPI::MPI_CXX)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+endfunction()
+isopack_lammps_target(isopack_styles)
+
+function(isopack_plugin_module target outdir)
+  add_library(${target} MODULE ${PROJECT_SOURCE_DIR}/src/isopack_plugin.cpp $<TARGET_OBJECTS:isopack_styles>)
+  set_target_properties(${target} PROPERTIES PREFIX "" SUFFIX ".so" LIBRARY_OUTPUT_DIRECTORY ${outdir})
+  isopack_lammps_target(${target})
+  target_compile_definitions(${target} PRIVATE ISOPACK_BUILT_SIZES="${LAMMPS_SIZES}")
+  target_link_options(${target} PRIVATE -rdynamic)
+endfunction()
+isopack_plugin_module(isopackplugin ${CMAKE_BINARY_DIR}/plugin)
+
+if(NOT ISOPACK_TESTS)
+  return()
+endif()
+
+enable_testing()
+find_package(GTest REQUIRED)
+
+# ------------------------------------------------ unit tests: no LAMMPS at all
+file(GLOB ISOPACK_UNIT_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/unit/*.cpp)
+add_executable(isopack_unit_tests ${ISOPACK_UNIT_TESTS})
+target_include_directories(isopack_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(isopack_unit_tests PRIVATE GTest::gtest_main)
+add_test(NAME unit COMMAND isopack_unit_tests)
+
+# ------------------------------- integration tests: a LAMMPS instance in-process
+find_library(LAMMPS_LIBRARY NAMES lammps PATHS ${LAMMPS_BINARY_DIR} NO_DEFAULT_PATH REQUIRED)
+file(GLOB ISOPACK_LAMMPS_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/lammps/*.cpp)
+add_executable(isopack_lammps_tests ${ISOPACK_LAMMPS_TESTS})
+target_include_directories(isopack_lammps_tests PRIVATE ${PROJECT_SOURCE_DIR}/src
+  ${PROJECT_SOURCE_DIR}/tests/lammps ${LAMMPS_SOURCE_DIR}/src)
+target_compile_definitions(isopack_lammps_tests PRIVATE LAMMPS_${lammps_sizes_upper}
+  OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX
+  ISOPACK_PLUGIN_FILE="$<TARGET_FILE:isopackplugin>"
+  ISOPACK_PLUGIN_DIR="$<TARGET_FILE_DIR:isopackplugin>"
+  ISOPACK_MISMATCH_PLUGIN_FILE="$<TARGET_FILE:isopack_mismatch_test>"
+  ISOPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ISOPACK_TEST_TMPDIR="${CMAKE_BINARY_DIR}/test-tmp")
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
+target_link_libraries(isopack_lammps_tests PRIVATE ${LAMMPS_LIBRARY} MPI::MPI_CXX GTest::gtest)
+set_target_properties(isopack_lammps_tests PROPERTIES BUILD_RPATH ${LAMMPS_BINARY_DIR})
+add_dependencies(isopack_lammps_tests isopackplugin)
+
+# The same plugin, built as if for another LAMMPS version: the host must refuse it.
+isopack_plugin_module(isopack_mismatch_test ${CMAKE_BINARY_DIR}/mismatch)
+target_compile_definitions(isopack_mismatch_test PRIVATE ISOPACK_PRETEND_BUILT_VERSION="1 Jan 2001")
+
+find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec)
+set(ISOPACK_MPIRUN ${MPIEXEC_EXECUTABLE} -np 2 --oversubscribe --allow-run-as-root)
+add_test(NAME lammps_np1 COMMAND isopack_lammps_tests)
+add_test(NAME lammps_np2 COMMAND ${ISOPACK_MPIRUN} $<TARGET_FILE:isopack_lammps_tests>)
+set_tests_properties(lammps_np1 lammps_np2 PROPERTIES ENVIRONMENT "LAMMPS_PLUGIN_PATH=")

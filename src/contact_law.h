@@ -1,0 +1,215 @@
+// The contact law of Agnolin & Roux (paper II, eqs. 1-4; ../shared/docs/physics.md section 1):
+// Hertz normal force, normal viscous damping at a fixed fraction of critical, the tangent Mindlin
+// stiffness with scale-down on unloading, objectivity and Coulomb friction.
+//
+// Pure and header-only: state in, force and new state out. No LAMMPS dependency, no virtual
+// dispatch; the pair style gran/hertz/mindlin calls evaluate_contact() in its inner loop and the
+// unit tests call it directly.
+#ifndef ISOPACK_CONTACT_LAW_H
+#define ISOPACK_CONTACT_LAW_H
+
+#include <cmath>
+
+namespace isopack {
+
+struct Vec {
+  double x, y, z;
+};
+inline Vec operator+(Vec a, Vec b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline Vec operator-(Vec a, Vec b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline Vec operator-(Vec a) { return {-a.x, -a.y, -a.z}; }
+inline Vec operator*(double s, Vec a) { return {s * a.x, s * a.y, s * a.z}; }
+inline double dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec cross(Vec a, Vec b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+inline double norm(Vec a) { return std::sqrt(dot(a, a)); }
+
+// Material of one pair of types, already mixed (physics.md section 1).
+struct ContactCoefficients {
+  double effective_modulus;          // E*: 1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j
+  double effective_shear_modulus;    // G*: 1/G* = 2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j
+  double friction;                   // mu
+  double damping_ratio;              // zeta, fraction of critical damping
+};
+
+inline double effective_modulus(double youngs_i, double poisson_i, double youngs_j, double poisson_j)
+{
+  return 1.0 / ((1.0 - poisson_i * poisson_i) / youngs_i + (1.0 - poisson_j * poisson_j) / youngs_j);
+}
+
+inline double effective_shear_modulus(double youngs_i, double poisson_i, double youngs_j, double poisson_j)
+{
+  return 1.0 /
+      (2.0 * (2.0 - poisson_i) * (1.0 + poisson_i) / youngs_i + 2.0 * (2.0 - poisson_j) * (1.0 + poisson_j) / youngs_j);
+}
+
+struct LawOptions {
+  bool coulomb_total = false;    // Coulomb limit mu*(N + N_v) instead of mu*N (paper: elastic N)
+  bool rescale = true;           // scale T down with K_T on unloading (paper: yes)
+};
+
+// Per-contact history, stored by LAMMPS's fix NEIGH_HISTORY as `size` doubles.
+struct TangentialHistory {
+  static constexpr int size = 4;
+  Vec tangential_force;       // T, elastic, on i
+  double previous_overlap;    // h at the previous update; 0 marks a new contact
+  static TangentialHistory load(const double *values)
+  {
+    return {{values[0], values[1], values[2]}, values[3]};
+  }
+  void store(double *values) const
+  {
+    values[0] = tangential_force.x;
+    values[1] = tangential_force.y;
+    values[2] = tangential_force.z;
+    values[3] = previous_overlap;
+  }
+};
+
+// Geometry and kinematics of one contact, i relative to j.
+struct ContactState {
+  double overlap;              // h = R_i + R_j - d > 0
+  Vec normal;                  // n, unit, from j to i
+  double effective_radius;     // R* = R_i R_j / (R_i + R_j)
+  double effective_mass;       // m* = m_i m_j / (m_i + m_j)
+  Vec relative_velocity;       // v_rel of the contact points (lever arms R - h/2), affine part included
+  double normal_spin;          // (omega_i + omega_j).n / 2: spin of the pair about n
+  double lever_i, lever_j;     // distances from the centres to the contact point, R - h/2
+};
+
+struct Grain {
+  Vec velocity;    // fluctuation velocity (the affine part is added separately)
+  Vec spin;        // angular velocity omega
+  double radius;
+  double mass;
+};
+
+// Kinematics of a touching pair. delta = x_i - x_j (minimum image), distance = |delta| < R_i + R_j,
+// affine_velocity = L delta, the relative velocity the cell's deformation imposes (physics.md section 1).
+// The contact point lies in the middle of the overlap, so a rigid motion of the pair gives v_rel = 0.
+inline ContactState contact_state(Vec delta, double distance, const Grain &grain_i, const Grain &grain_j,
+                                  Vec affine_velocity)
+{
+  ContactState state;
+  const double radius_sum = grain_i.radius + grain_j.radius;
+  state.overlap = radius_sum - distance;
+  state.normal = (1.0 / distance) * delta;
+  state.effective_radius = grain_i.radius * grain_j.radius / radius_sum;
+  state.effective_mass = grain_i.mass * grain_j.mass / (grain_i.mass + grain_j.mass);
+  state.lever_i = grain_i.radius - 0.5 * state.overlap;
+  state.lever_j = grain_j.radius - 0.5 * state.overlap;
+  const Vec lever_spin = state.lever_i * grain_i.spin + state.lever_j * grain_j.spin;
+  state.relative_velocity =
+      (grain_i.velocity - grain_j.velocity) + affine_velocity - cross(lever_spin, state.normal);
+  state.normal_spin = 0.5 * dot(grain_i.spin + grain_j.spin, state.normal);
+  return state;
+}
+
+struct ContactForce {
+  double normal_force;         // N, elastic (eq. 1)
+  double viscous_force;        // N_v (eq. 3)
+  Vec tangential_force;        // T (on i)
+  double normal_stiffness;     // K_N
+  double tangential_stiffness; // K_T (eq. 2)
+  bool sliding;                // Coulomb limit reached at this update
+};
+
+inline double hertz_force(double effective_modulus, double effective_radius, double overlap)
+{
+  return (4.0 / 3.0) * effective_modulus * std::sqrt(effective_radius * overlap) * overlap;
+}
+
+inline double hertz_stiffness(double effective_modulus, double effective_radius, double overlap)
+{
+  return 2.0 * effective_modulus * std::sqrt(effective_radius * overlap);
+}
+
+inline double mindlin_stiffness(double effective_shear_modulus, double effective_radius, double overlap)
+{
+  return 8.0 * effective_shear_modulus * std::sqrt(effective_radius * overlap);
+}
+
+// Elastic energy of a contact: (2/5) N h + |T|^2 / (2 K_T).
+inline double contact_energy(const ContactForce &force, double overlap)
+{
+  const double tangential_part = force.tangential_stiffness > 0.0
+      ? dot(force.tangential_force, force.tangential_force) / (2.0 * force.tangential_stiffness)
+      : 0.0;
+  return 0.4 * force.normal_force * overlap + tangential_part;
+}
+
+// Stage 1, objectivity: T follows the contact. It is projected on the new tangent plane with its
+// magnitude restored (tumbling of n), then turned about n by the pair's spin angle. The turn uses
+// the half-angle (Cayley) form, an exact rotation by 2 atan(theta/2) = theta + O(theta^3).
+inline Vec follow_contact(Vec tangential_force, Vec normal, double spin_angle)
+{
+  const double magnitude_sq = dot(tangential_force, tangential_force);
+  if (magnitude_sq == 0.0) return tangential_force;
+  Vec projected = tangential_force - dot(tangential_force, normal) * normal;
+  const double projected_sq = dot(projected, projected);
+  if (projected_sq == 0.0) return {0.0, 0.0, 0.0};
+  projected = std::sqrt(magnitude_sq / projected_sq) * projected;
+  const double half = 0.5 * spin_angle;
+  const double denominator = 1.0 + half * half;
+  return ((1.0 - half * half) / denominator) * projected + (2.0 * half / denominator) * cross(normal, projected);
+}
+
+// Force on i (on j: its opposite) and torques on both grains: tau = -lever n x T.
+struct GrainLoads {
+  Vec force_on_i;
+  Vec torque_on_i;
+  Vec torque_on_j;
+};
+
+inline GrainLoads grain_loads(const ContactState &state, const ContactForce &force)
+{
+  const Vec normal_cross_tangential = cross(state.normal, force.tangential_force);
+  return {(force.normal_force + force.viscous_force) * state.normal + force.tangential_force,
+          -state.lever_i * normal_cross_tangential, -state.lever_j * normal_cross_tangential};
+}
+
+// One update of a contact (physics.md section 1, stages 1-4). With advance == false (LAMMPS's set-up
+// force evaluation) the history is left as it is and the force is that of the stored state.
+inline ContactForce evaluate_contact(const ContactCoefficients &coeff, const LawOptions &options,
+                                     const ContactState &state, double dt, TangentialHistory &history,
+                                     bool advance)
+{
+  ContactForce force;
+  const double overlap = state.overlap;
+  const double root_overlap_radius = std::sqrt(state.effective_radius * overlap);
+  force.normal_force = (4.0 / 3.0) * coeff.effective_modulus * root_overlap_radius * overlap;
+  force.normal_stiffness = 2.0 * coeff.effective_modulus * root_overlap_radius;
+  force.tangential_stiffness = 8.0 * coeff.effective_shear_modulus * root_overlap_radius;
+
+  const double damping = 2.0 * coeff.damping_ratio * std::sqrt(state.effective_mass * force.normal_stiffness);
+  const double normal_velocity = dot(state.relative_velocity, state.normal);
+  force.viscous_force = -damping * normal_velocity;
+
+  Vec tangential = history.tangential_force;
+  const double previous_overlap = history.previous_overlap > 0.0 ? history.previous_overlap : overlap;
+  if (advance) {
+    tangential = follow_contact(tangential, state.normal, dt * state.normal_spin);
+    if (options.rescale && overlap < previous_overlap)
+      tangential = std::sqrt(overlap / previous_overlap) * tangential;
+    const Vec tangential_velocity = state.relative_velocity - normal_velocity * state.normal;
+    tangential = tangential - (force.tangential_stiffness * dt) * tangential_velocity;
+  } else {
+    tangential = follow_contact(tangential, state.normal, 0.0);
+  }
+
+  const double load = options.coulomb_total ? force.normal_force + force.viscous_force : force.normal_force;
+  const double limit = coeff.friction * (load > 0.0 ? load : 0.0);
+  const double magnitude_sq = dot(tangential, tangential);
+  force.sliding = magnitude_sq > limit * limit;
+  if (force.sliding) tangential = (limit / std::sqrt(magnitude_sq)) * tangential;
+  force.tangential_force = tangential;
+
+  if (advance) {
+    history.tangential_force = tangential;
+    history.previous_overlap = overlap;
+  }
+  return force;
+}
+
+}    // namespace isopack
+
+#endif

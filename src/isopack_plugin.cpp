@@ -1,0 +1,82 @@
+// The single registration file of the IsoPack plugin. Each style registers here, once.
+#include "lammpsplugin.h"
+
+#include "error.h"
+#include "lammps.h"
+#include "library.h"
+#include "lmptype.h"
+#include "version.h"
+
+#include "host_check.h"
+#include "pair_gran_hertz_mindlin.h"
+
+#include <vector>
+
+using namespace LAMMPS_NS;
+
+#ifndef ISOPACK_PRETEND_BUILT_VERSION
+#define ISOPACK_BUILT_VERSION LAMMPS_VERSION
+#else
+#define ISOPACK_BUILT_VERSION ISOPACK_PRETEND_BUILT_VERSION    // test-only module, see CMakeLists.txt
+#endif
+
+namespace {
+
+struct StyleEntry {
+  const char *style;
+  const char *name;
+  const char *info;
+  void *creator;
+};
+
+template <typename Base, typename Style> Base *create_style(LAMMPS *lmp, int narg, char **arg)
+{
+  return new Style(lmp, narg, arg);
+}
+
+template <typename Base, typename Style> Base *create_pair(LAMMPS *lmp)
+{
+  return new Style(lmp);
+}
+
+std::vector<StyleEntry> isopack_styles()
+{
+  return {
+      {"pair", "gran/hertz/mindlin", "Hertz-Mindlin contact law of Agnolin & Roux",
+       (void *) &create_pair<Pair, PairGranHertzMindlin>},
+  };
+}
+
+isopack::HostBuild running_host(void *lmp)
+{
+  return {static_cast<LAMMPS *>(lmp)->version, lammps_extract_setting(lmp, "bigint"),
+          lammps_extract_setting(lmp, "tagint"), lammps_extract_setting(lmp, "imageint")};
+}
+
+isopack::HostBuild built_for()
+{
+  return {ISOPACK_BUILT_VERSION, static_cast<int>(sizeof(bigint)), static_cast<int>(sizeof(tagint)),
+          static_cast<int>(sizeof(imageint))};
+}
+
+}    // namespace
+
+extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
+{
+  const std::string mismatch = isopack::host_mismatch(running_host(lmp), built_for());
+  // Every rank loads the plugin, so every rank reaches this error together.
+  if (!mismatch.empty()) static_cast<LAMMPS *>(lmp)->error->all(FLERR, mismatch);
+
+  auto register_plugin = (lammpsplugin_regfunc) regfunc;
+  for (const auto &entry : isopack_styles()) {
+    lammpsplugin_t plugin;
+    plugin.version = LAMMPS_VERSION;
+    plugin.style = entry.style;
+    plugin.name = entry.name;
+    plugin.info = entry.info;
+    plugin.author = "IsoPack developers";
+    plugin.creator.v1 = (lammpsplugin_factory1 *) entry.creator;
+    plugin.handle = handle;
+    (*register_plugin)(&plugin, lmp);
+  }
+}

@@ -1,0 +1,435 @@
+/* ----------------------------------------------------------------------
+   IsoPack: pair style gran/hertz/mindlin (doc/pair_gran_hertz_mindlin.md).
+   Neighbour loop, contact history storage, tallies and LAMMPS plumbing around the pure contact law
+   of contact_law.h. The history pattern follows src/GRANULAR/pair_granular.cpp.
+------------------------------------------------------------------------- */
+
+#include "pair_gran_hertz_mindlin.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_dummy.h"
+#include "fix_neigh_history.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using isopack::ContactState;
+using isopack::TangentialHistory;
+using isopack::Vec;
+
+// Fixed IDs, unique to the plugin: a numbered ID (as gran/hertz/history uses) changes after `clear`
+// and the history in a restart file would no longer find its fix (lammps-notes.md).
+static const char HISTORY_FIX_ID[] = "ISOPACK_HERTZ_MINDLIN_HISTORY";
+static const char HISTORY_DUMMY_ID[] = "ISOPACK_HERTZ_MINDLIN_HISTORY_DUMMY";
+static const char COEFF_USAGE[] = "pair_coeff I J E nu mu zeta";
+
+PairGranHertzMindlin::PairGranHertzMindlin(LAMMPS *lmp) :
+    Pair(lmp), affine_flag(1), youngs_pair(nullptr), poisson_pair(nullptr), mu_pair(nullptr),
+    zeta_pair(nullptr), contact_coeffs(nullptr), dt(0.0), maxrad(nullptr), fix_history(nullptr),
+    record_contacts(false), records_timestep(-1)
+{
+  single_enable = 0;
+  restartinfo = 1;
+  finitecutflag = 1;
+  centroidstressflag = CENTROID_NOTAVAIL;
+  // T changes sign when i and j swap, the previous overlap does not.
+  nondefault_history_transfer = 1;
+  // Placeholder, replaced by FixNeighHistory in init_style(), so that the history fix keeps the
+  // position of the pair_style command in the fix list.
+  modify->add_fix(std::string(HISTORY_DUMMY_ID) + " all DUMMY");
+}
+
+PairGranHertzMindlin::~PairGranHertzMindlin()
+{
+  if (copymode) return;
+  if (modify->get_fix_by_id(HISTORY_FIX_ID)) modify->delete_fix(HISTORY_FIX_ID);
+  if (modify->get_fix_by_id(HISTORY_DUMMY_ID)) modify->delete_fix(HISTORY_DUMMY_ID);
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(youngs_pair);
+    memory->destroy(poisson_pair);
+    memory->destroy(mu_pair);
+    memory->destroy(zeta_pair);
+    delete[] contact_coeffs[0];
+    delete[] contact_coeffs;
+    delete[] maxrad;
+  }
+}
+
+void PairGranHertzMindlin::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes + 1;
+  memory->create(setflag, n, n, "pair:setflag");
+  memory->create(cutsq, n, n, "pair:cutsq");
+  memory->create(youngs_pair, n, n, "pair:youngs");
+  memory->create(poisson_pair, n, n, "pair:poisson");
+  memory->create(mu_pair, n, n, "pair:mu");
+  memory->create(zeta_pair, n, n, "pair:zeta");
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) setflag[i][j] = 0;
+  contact_coeffs = new isopack::ContactCoefficients *[n];
+  contact_coeffs[0] = new isopack::ContactCoefficients[n * n]();
+  for (int i = 1; i < n; i++) contact_coeffs[i] = contact_coeffs[0] + i * n;
+  maxrad = new double[n]();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranHertzMindlin::settings(int narg, char **arg)
+{
+  const char *expected = "expected: pair_style gran/hertz/mindlin [coulomb elastic|total] "
+                         "[rescale yes|no] [affine yes|no]";
+  for (int iarg = 0; iarg < narg; iarg += 2) {
+    const std::string keyword = arg[iarg];
+    if (keyword != "coulomb" && keyword != "rescale" && keyword != "affine")
+      error->all(FLERR, "Unknown pair_style gran/hertz/mindlin keyword '{}'; {}", keyword, expected);
+    if (iarg + 1 >= narg)
+      error->all(FLERR, "Pair_style gran/hertz/mindlin keyword '{}' needs a value; {}", keyword, expected);
+    const std::string value = arg[iarg + 1];
+    if (keyword == "coulomb") {
+      if (value != "elastic" && value != "total")
+        error->all(FLERR, "Pair_style gran/hertz/mindlin coulomb '{}': expected elastic or total", value);
+      options.coulomb_total = value == "total";
+    } else {
+      const bool flag = utils::logical(FLERR, value, false, lmp) != 0;
+      if (keyword == "rescale") options.rescale = flag;
+      else affine_flag = flag ? 1 : 0;
+    }
+  }
+}
+
+void PairGranHertzMindlin::coeff(int narg, char **arg)
+{
+  if (narg != 6)
+    error->all(FLERR, "Pair_coeff gran/hertz/mindlin takes 6 arguments, got {}; expected: {}", narg,
+               COEFF_USAGE);
+  if (!allocated) allocate();
+
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double youngs = utils::numeric(FLERR, arg[2], false, lmp);
+  const double poisson = utils::numeric(FLERR, arg[3], false, lmp);
+  const double mu = utils::numeric(FLERR, arg[4], false, lmp);
+  const double zeta = utils::numeric(FLERR, arg[5], false, lmp);
+  if (youngs <= 0.0)
+    error->all(FLERR, "Pair_coeff gran/hertz/mindlin: Young's modulus E = {} must be > 0 ({})", youngs,
+               COEFF_USAGE);
+  if (poisson <= -1.0 || poisson > 0.5)
+    error->all(FLERR, "Pair_coeff gran/hertz/mindlin: Poisson ratio nu = {} must lie in (-1, 0.5] ({})",
+               poisson, COEFF_USAGE);
+  if (mu < 0.0)
+    error->all(FLERR, "Pair_coeff gran/hertz/mindlin: friction coefficient mu = {} must be >= 0 ({})", mu,
+               COEFF_USAGE);
+  if (zeta < 0.0)
+    error->all(FLERR, "Pair_coeff gran/hertz/mindlin: damping ratio zeta = {} must be >= 0 ({})", zeta,
+               COEFF_USAGE);
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    for (int j = MAX(jlo, i); j <= jhi; j++) {
+      youngs_pair[i][j] = youngs;
+      poisson_pair[i][j] = poisson;
+      mu_pair[i][j] = mu;
+      zeta_pair[i][j] = zeta;
+      setflag[i][j] = 1;
+      count++;
+    }
+  }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients: no type pair matches");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranHertzMindlin::init_style()
+{
+  if (domain->dimension != 3) error->all(FLERR, "Pair style gran/hertz/mindlin requires a 3d simulation");
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "Pair style gran/hertz/mindlin requires atom style sphere "
+                      "(per-atom radius, rmass, omega, torque)");
+  if (comm->ghost_velocity == 0)
+    error->all(FLERR, "Pair style gran/hertz/mindlin requires ghost velocities: use comm_modify vel yes");
+
+  neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_HISTORY);
+  dt = update->dt;
+
+  if (!fix_history) {
+    auto command = fmt::format("{} all NEIGH_HISTORY {}", HISTORY_FIX_ID, HISTORY_SIZE);
+    fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(HISTORY_DUMMY_ID, command, 1));
+    fix_history->pair = this;
+  }
+
+  // Cutoff of a type pair: sum of the largest radii present, known again after read_restart.
+  const int ntypes = atom->ntypes;
+  std::vector<double> local_max(ntypes + 1, 0.0);
+  for (int i = 0; i < atom->nlocal; i++)
+    local_max[atom->type[i]] = MAX(local_max[atom->type[i]], atom->radius[i]);
+  MPI_Allreduce(&local_max[1], &maxrad[1], ntypes, MPI_DOUBLE, MPI_MAX, world);
+}
+
+void PairGranHertzMindlin::mix_coefficients(int i, int j)
+{
+  if (setflag[i][j]) return;
+  if (!setflag[i][i] || !setflag[j][j])
+    error->all(FLERR, "Pair gran/hertz/mindlin coefficients for types {} {} are not set: give "
+                      "pair_coeff {} {} ... or both pair_coeff {} {} and pair_coeff {} {}",
+               i, j, i, j, i, i, j, j);
+  mu_pair[i][j] = std::sqrt(mu_pair[i][i] * mu_pair[j][j]);
+  zeta_pair[i][j] = std::sqrt(zeta_pair[i][i] * zeta_pair[j][j]);
+}
+
+double PairGranHertzMindlin::init_one(int i, int j)
+{
+  mix_coefficients(i, j);
+  isopack::ContactCoefficients c;
+  if (setflag[i][j] && i != j) {
+    // An explicit I J entry describes the pair as one material on both sides.
+    c.effective_modulus = isopack::effective_modulus(youngs_pair[i][j], poisson_pair[i][j],
+                                                     youngs_pair[i][j], poisson_pair[i][j]);
+    c.effective_shear_modulus = isopack::effective_shear_modulus(youngs_pair[i][j], poisson_pair[i][j],
+                                                                 youngs_pair[i][j], poisson_pair[i][j]);
+  } else {
+    c.effective_modulus = isopack::effective_modulus(youngs_pair[i][i], poisson_pair[i][i],
+                                                     youngs_pair[j][j], poisson_pair[j][j]);
+    c.effective_shear_modulus = isopack::effective_shear_modulus(youngs_pair[i][i], poisson_pair[i][i],
+                                                                 youngs_pair[j][j], poisson_pair[j][j]);
+  }
+  c.friction = mu_pair[i][j];
+  c.damping_ratio = zeta_pair[i][j];
+  contact_coeffs[i][j] = contact_coeffs[j][i] = c;
+  mu_pair[j][i] = mu_pair[i][j];
+  zeta_pair[j][i] = zeta_pair[i][j];
+  return maxrad[i] + maxrad[j];
+}
+
+void PairGranHertzMindlin::reset_dt()
+{
+  dt = update->dt;
+}
+
+// Velocity gradient of the cell, L = (dh/dt) h^-1 (upper triangular, Voigt order of domain->h),
+// so that the affine relative velocity of two grains is L r (physics.md section 1).
+void PairGranHertzMindlin::affine_gradient(double *gradient) const
+{
+  for (int k = 0; k < 6; k++) gradient[k] = 0.0;
+  if (!affine_flag || domain->deform_vremap) return;
+  const double *rate = domain->h_rate;
+  const double *inverse = domain->h_inv;
+  gradient[0] = rate[0] * inverse[0];
+  gradient[1] = rate[1] * inverse[1];
+  gradient[2] = rate[2] * inverse[2];
+  gradient[3] = rate[1] * inverse[3] + rate[3] * inverse[2];
+  gradient[4] = rate[0] * inverse[4] + rate[5] * inverse[3] + rate[4] * inverse[2];
+  gradient[5] = rate[0] * inverse[5] + rate[5] * inverse[1];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranHertzMindlin::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  const bool advance = update->setupflag == 0;
+
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+
+  double gradient[6];
+  affine_gradient(gradient);
+  const bool affine = gradient[0] != 0.0 || gradient[1] != 0.0 || gradient[2] != 0.0 ||
+      gradient[3] != 0.0 || gradient[4] != 0.0 || gradient[5] != 0.0;
+
+  if (record_contacts) {
+    records.clear();
+    records_timestep = update->ntimestep;
+  }
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  int **firsttouch = fix_history->firstflag;
+  double **firsthistory = fix_history->firstvalue;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    const double radius_i = radius[i];
+    const int itype = type[i];
+    int *touch = firsttouch[i];
+    double *all_history = firsthistory[i];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double delx = xi - x[j][0];
+      const double dely = yi - x[j][1];
+      const double delz = zi - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      const double radius_j = radius[j];
+      const double radsum = radius_i + radius_j;
+      double *history_values = &all_history[HISTORY_SIZE * jj];
+
+      if (rsq >= radsum * radsum) {
+        if (touch[jj]) {
+          touch[jj] = 0;
+          for (int m = 0; m < HISTORY_SIZE; m++) history_values[m] = 0.0;
+        }
+        continue;
+      }
+      touch[jj] = 1;
+
+      const double distance = std::sqrt(rsq);
+      const isopack::Grain grain_i = {{v[i][0], v[i][1], v[i][2]}, {omega[i][0], omega[i][1], omega[i][2]},
+                                      radius_i, rmass[i]};
+      const isopack::Grain grain_j = {{v[j][0], v[j][1], v[j][2]}, {omega[j][0], omega[j][1], omega[j][2]},
+                                      radius_j, rmass[j]};
+      const Vec affine_velocity = affine
+          ? Vec{gradient[0] * delx + gradient[5] * dely + gradient[4] * delz,
+                gradient[1] * dely + gradient[3] * delz, gradient[2] * delz}
+          : Vec{0.0, 0.0, 0.0};
+      const ContactState state =
+          isopack::contact_state({delx, dely, delz}, distance, grain_i, grain_j, affine_velocity);
+
+      TangentialHistory contact_history = TangentialHistory::load(history_values);
+      const isopack::ContactForce contact =
+          isopack::evaluate_contact(contact_coeffs[itype][type[j]], options, state, dt, contact_history, advance);
+      if (advance) contact_history.store(history_values);
+
+      const isopack::GrainLoads loads = isopack::grain_loads(state, contact);
+      const Vec total = loads.force_on_i;
+      f[i][0] += total.x;
+      f[i][1] += total.y;
+      f[i][2] += total.z;
+      torque[i][0] += loads.torque_on_i.x;
+      torque[i][1] += loads.torque_on_i.y;
+      torque[i][2] += loads.torque_on_i.z;
+      if (newton_pair || j < nlocal) {
+        f[j][0] -= total.x;
+        f[j][1] -= total.y;
+        f[j][2] -= total.z;
+        torque[j][0] += loads.torque_on_j.x;
+        torque[j][1] += loads.torque_on_j.y;
+        torque[j][2] += loads.torque_on_j.z;
+      }
+
+      const double energy = eflag || record_contacts ? isopack::contact_energy(contact, state.overlap) : 0.0;
+      if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, total.x, total.y, total.z, delx, dely, delz);
+      if (record_contacts) record_contact(i, j, tag, nlocal, newton_pair, state, contact, energy);
+    }
+  }
+
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+void PairGranHertzMindlin::record_contact(int i, int j, const tagint *tag, int nlocal, int newton_pair,
+                                          const ContactState &state, const isopack::ContactForce &contact,
+                                          double energy)
+{
+  isopack::ContactRecord record;
+  record.i = i;
+  record.j = j;
+  record.tag_i = tag[i];
+  record.tag_j = tag[j];
+  record.normal_force = contact.normal_force;
+  record.viscous_force = contact.viscous_force;
+  record.tangential[0] = contact.tangential_force.x;
+  record.tangential[1] = contact.tangential_force.y;
+  record.tangential[2] = contact.tangential_force.z;
+  record.overlap = state.overlap;
+  record.normal[0] = state.normal.x;
+  record.normal[1] = state.normal.y;
+  record.normal[2] = state.normal.z;
+  record.tangential_stiffness = contact.tangential_stiffness;
+  record.energy = energy;
+  record.sliding = contact.sliding;
+  // With newton off a contact with a ghost j is seen by the owners of both atoms.
+  record.counted = newton_pair || j < nlocal || tag[i] < tag[j];
+  records.push_back(record);
+}
+
+void PairGranHertzMindlin::transfer_history(double *source, double *target, int, int)
+{
+  target[0] = -source[0];
+  target[1] = -source[1];
+  target[2] = -source[2];
+  target[3] = source[3];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranHertzMindlin::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++) {
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (!setflag[i][j]) continue;
+      const double values[4] = {youngs_pair[i][j], poisson_pair[i][j], mu_pair[i][j], zeta_pair[i][j]};
+      fwrite(values, sizeof(double), 4, fp);
+    }
+  }
+}
+
+void PairGranHertzMindlin::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++) {
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (!setflag[i][j]) continue;
+      double values[4];
+      if (me == 0) utils::sfread(FLERR, values, sizeof(double), 4, fp, nullptr, error);
+      MPI_Bcast(values, 4, MPI_DOUBLE, 0, world);
+      youngs_pair[i][j] = values[0];
+      poisson_pair[i][j] = values[1];
+      mu_pair[i][j] = values[2];
+      zeta_pair[i][j] = values[3];
+    }
+  }
+}
+
+void PairGranHertzMindlin::write_restart_settings(FILE *fp)
+{
+  const int flags[3] = {options.coulomb_total ? 1 : 0, options.rescale ? 1 : 0, affine_flag};
+  fwrite(flags, sizeof(int), 3, fp);
+}
+
+void PairGranHertzMindlin::read_restart_settings(FILE *fp)
+{
+  int flags[3];
+  if (comm->me == 0) utils::sfread(FLERR, flags, sizeof(int), 3, fp, nullptr, error);
+  MPI_Bcast(flags, 3, MPI_INT, 0, world);
+  options.coulomb_total = flags[0] != 0;
+  options.rescale = flags[1] != 0;
+  affine_flag = flags[2];
+}
+
+double PairGranHertzMindlin::memory_usage()
+{
+  return static_cast<double>(records.capacity() * sizeof(isopack::ContactRecord));
+}

@@ -1,0 +1,85 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   IsoPack: pair style gran/hertz/mindlin (doc/pair_gran_hertz_mindlin.md)
+   The contact law itself is in contact_law.h; this class is the LAMMPS bookkeeping.
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(gran/hertz/mindlin,PairGranHertzMindlin);
+// clang-format on
+#else
+
+#ifndef ISOPACK_PAIR_GRAN_HERTZ_MINDLIN_H
+#define ISOPACK_PAIR_GRAN_HERTZ_MINDLIN_H
+
+#include "pair.h"
+
+#include "contact_law.h"
+#include "contact_record.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixNeighHistory;
+
+class PairGranHertzMindlin : public Pair {
+ public:
+  PairGranHertzMindlin(class LAMMPS *);
+  ~PairGranHertzMindlin() override;
+
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  void reset_dt() override;
+  void transfer_history(double *, double *, int, int) override;
+  double memory_usage() override;
+
+  // ---- measurement interface (compute packing, compute contact/local) ----
+  // A compute calls this in its init(); from then on every force evaluation records its contacts.
+  void request_contact_records() { record_contacts = true; }
+  const std::vector<isopack::ContactRecord> &contact_records() const { return records; }
+  bigint contact_records_timestep() const { return records_timestep; }
+  const isopack::ContactCoefficients &coefficients(int itype, int jtype) const
+  {
+    return contact_coeffs[itype][jtype];
+  }
+  double youngs_modulus(int type) const { return youngs_pair[type][type]; }
+  double poisson_ratio(int type) const { return poisson_pair[type][type]; }
+  const isopack::LawOptions &law_options() const { return options; }
+
+  static constexpr int HISTORY_SIZE = isopack::TangentialHistory::size;
+
+ protected:
+  isopack::LawOptions options;
+  int affine_flag;    // add the affine relative velocity L r (unless fix deform remaps velocities)
+
+  // as given by pair_coeff, for I <= J; I I entries are the material of type I
+  double **youngs_pair, **poisson_pair, **mu_pair, **zeta_pair;
+  isopack::ContactCoefficients **contact_coeffs;    // mixed, for every type pair, set by init_one()
+
+  double dt;
+  double *maxrad;    // largest radius of each type, for the cutoff
+  FixNeighHistory *fix_history;
+
+  bool record_contacts;
+  std::vector<isopack::ContactRecord> records;
+  bigint records_timestep;
+
+  void allocate();
+  void mix_coefficients(int i, int j);
+  void affine_gradient(double *gradient) const;
+  void record_contact(int i, int j, const tagint *tag, int nlocal, int newton_pair,
+                      const isopack::ContactState &state, const isopack::ContactForce &contact, double energy);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

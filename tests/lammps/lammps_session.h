@@ -1,0 +1,61 @@
+// A LAMMPS instance in the test process, with the IsoPack plugin loaded, and helpers that gather
+// per-atom data by atom ID over all ranks (so results compare across rank counts).
+#ifndef ISOPACK_TEST_LAMMPS_SESSION_H
+#define ISOPACK_TEST_LAMMPS_SESSION_H
+
+#include "atom.h"
+#include "exceptions.h"
+#include "input.h"
+#include "lammps.h"
+#include "library.h"
+#include "modify.h"
+#include "variable.h"
+
+#include <array>
+#include <map>
+#include <mpi.h>
+#include <string>
+#include <vector>
+
+namespace isopack_test {
+
+using Vec3 = std::array<double, 3>;
+
+class LammpsSession {
+ public:
+  // comm: the ranks that run this instance (MPI_COMM_WORLD by default).
+  explicit LammpsSession(MPI_Comm comm = MPI_COMM_WORLD, bool load_plugin = true);
+  ~LammpsSession();
+  LammpsSession(const LammpsSession &) = delete;
+  LammpsSession &operator=(const LammpsSession &) = delete;
+
+  void command(const std::string &line);
+  void commands(const std::string &block);    // several lines at once
+  void load_plugin();
+  // Runs a command expected to fail; returns LAMMPS's error message ("" if it did not fail).
+  std::string error_of(const std::string &line);
+
+  double equal(const std::string &expression);    // value of an equal-style expression
+  bool has_style(const std::string &category, const std::string &name);
+
+  // per-atom vectors gathered by atom ID on every rank: "x", "v", "f", "omega", "torque", "radius"
+  std::map<long, Vec3> gather_vec3(const std::string &name);
+  std::map<long, double> gather_scalar(const std::string &name);
+  int nprocs() const;
+
+  LAMMPS_NS::LAMMPS *lmp = nullptr;
+
+ private:
+  MPI_Comm comm_;
+};
+
+// Largest absolute component difference between two gathered maps (infinity if the IDs differ).
+double max_difference(const std::map<long, Vec3> &a, const std::map<long, Vec3> &b);
+double max_abs(const std::map<long, Vec3> &a);
+
+std::string source_path(const std::string &relative);
+std::string temp_path(const std::string &name);    // unique per test and rank count, shared by ranks
+
+}    // namespace isopack_test
+
+#endif

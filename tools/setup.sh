@@ -1,0 +1,97 @@
+# Set-up helpers for ./isopack: system packages, the LAMMPS host, the plugin build.
+# Sourced by ./isopack; every function is idempotent and quick when nothing is missing.
+
+ISOPACK_CACHE=${ISOPACK_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/isopack}
+LAMMPS_VERSION_TAG=20250204
+LAMMPS_DEB_VERSION=20250204+dfsg.1-2
+LAMMPS_TARBALL=lammps_20250204+dfsg.1.orig.tar.xz
+LAMMPS_SHA256=3671165bd52fad36734e0a9136c5bc5ecb225e03988f8c89aa13366a8b53b1c7
+LAMMPS_TREE=lammps-4Feb2025
+# The host IsoPack ships with. Changing this list changes the cache key.
+LAMMPS_CMAKE_OPTIONS="-DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=on -DBUILD_MPI=on -DBUILD_OMP=off
+ -DLAMMPS_SIZES=smallbig -DPKG_PLUGIN=on -DPKG_GRANULAR=on -DPKG_EXTRA-FIX=on -DPKG_EXTRA-COMPUTE=on
+ -DPKG_KSPACE=on -DFFT=FFTW3"
+DEBIAN_PACKAGES="build-essential cmake libopenmpi-dev openmpi-bin libfftw3-dev libgtest-dev
+ python3-numpy python3-scipy python3-matplotlib python3-pytest xz-utils ca-certificates"
+PYTHON=${ISOPACK_PYTHON:-/usr/bin/python3}
+
+say() { printf 'isopack: %s\n' "$*" >&2; }
+die() { printf 'isopack: error: %s\n' "$*" >&2; exit 1; }
+
+ensure_system_packages() {
+  local missing=() pkg
+  for pkg in $DEBIAN_PACKAGES; do
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed' || missing+=("$pkg")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  local sudo=""
+  if [ "$(id -u)" -ne 0 ]; then
+    if command -v sudo >/dev/null && sudo -n true 2>/dev/null; then sudo="sudo -n"
+    else die "missing Debian packages; install them with: sudo apt-get install ${missing[*]}"; fi
+  fi
+  say "installing Debian packages: ${missing[*]}"
+  $sudo apt-get update -qq || die "apt-get update failed"
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null \
+    || die "apt-get install failed; install by hand: apt-get install ${missing[*]}"
+}
+
+# Fetches Debian's source tarball of LAMMPS through a private source list: the system's apt
+# configuration is never touched (lammps-notes.md: adding trixie to it upgrades the whole system).
+fetch_lammps_tarball() {
+  local dir="$ISOPACK_CACHE/src" file="$ISOPACK_CACHE/src/$LAMMPS_TARBALL"
+  mkdir -p "$dir"
+  if [ -f "$file" ] && echo "$LAMMPS_SHA256  $file" | sha256sum -c --status; then return 0; fi
+  local mirror tmp
+  mirror=$(sed -n 's/^URIs: *\(http[^ ]*debian\)\/*$/\1/p' /etc/apt/sources.list.d/debian.sources 2>/dev/null | head -n1)
+  [ -n "$mirror" ] || mirror=$(awk '$1=="deb" && $2 ~ /debian\/?$/ {print $2; exit}' /etc/apt/sources.list 2>/dev/null)
+  [ -n "$mirror" ] || mirror=http://deb.debian.org/debian
+  tmp=$(mktemp -d)
+  echo "deb-src ${mirror%/} trixie main" > "$tmp/sources.list"
+  mkdir -p "$tmp/lists/partial"
+  local opts=(-o "Dir::Etc::SourceList=$tmp/sources.list" -o Dir::Etc::SourceParts=/dev/null
+              -o "Dir::State::Lists=$tmp/lists" -o Debug::NoLocking=1)
+  say "downloading LAMMPS $LAMMPS_DEB_VERSION source from $mirror (132 MB)"
+  apt-get "${opts[@]}" update >"$tmp/log" 2>&1
+  # The .dsc answers 404 and apt exits non-zero; the tarball arrives anyway: trust the hash.
+  (cd "$dir" && apt-get "${opts[@]}" source --download-only "lammps=$LAMMPS_DEB_VERSION" >>"$tmp/log" 2>&1)
+  echo "$LAMMPS_SHA256  $file" | sha256sum -c --status \
+    || { cat "$tmp/log" >&2; die "LAMMPS tarball missing or sha256 mismatch: $file"; }
+  rm -rf "$tmp"
+}
+
+lammps_cache_dir() {
+  local key
+  key=$(echo "$LAMMPS_VERSION_TAG $LAMMPS_CMAKE_OPTIONS" | tr -s ' \n' ' ' | sha256sum | cut -c1-12)
+  echo "$ISOPACK_CACHE/lammps-$LAMMPS_VERSION_TAG-$key"
+}
+
+# Sets LAMMPS_SRC (source tree) and LAMMPS_BIN (folder with lmp and liblammps.so).
+# A user's own LAMMPS: ISOPACK_LAMMPS_SRC=<source tree> ISOPACK_LAMMPS_BIN=<folder with lmp, liblammps.so>.
+ensure_lammps() {
+  if [ -n "${ISOPACK_LAMMPS_SRC:-}" ]; then
+    LAMMPS_SRC=$ISOPACK_LAMMPS_SRC
+    LAMMPS_BIN=${ISOPACK_LAMMPS_BIN:?set ISOPACK_LAMMPS_BIN to the folder holding lmp and liblammps.so}
+    [ -f "$LAMMPS_SRC/src/version.h" ] || die "ISOPACK_LAMMPS_SRC=$LAMMPS_SRC is not a LAMMPS source tree (no src/version.h)"
+    [ -x "$LAMMPS_BIN/lmp" ] || die "ISOPACK_LAMMPS_BIN=$LAMMPS_BIN holds no executable lmp"
+    return 0
+  fi
+  local cache
+  cache=$(lammps_cache_dir)
+  LAMMPS_SRC=$cache/$LAMMPS_TREE
+  LAMMPS_BIN=$cache/build
+  [ -f "$cache/.complete" ] && return 0
+  fetch_lammps_tarball
+  mkdir -p "$cache"
+  if [ ! -f "$LAMMPS_SRC/src/version.h" ]; then
+    say "unpacking LAMMPS source into $cache"
+    rm -rf "$LAMMPS_SRC"
+    tar -xJf "$ISOPACK_CACHE/src/$LAMMPS_TARBALL" -C "$cache" || die "cannot unpack $LAMMPS_TARBALL"
+  fi
+  say "building LAMMPS $LAMMPS_VERSION_TAG (about 8 minutes on 2 cores); log: $cache/build.log"
+  mkdir -p "$LAMMPS_BIN"
+  # shellcheck disable=SC2086
+  (cd "$LAMMPS_BIN" && cmake "$LAMMPS_SRC/cmake" $LAMMPS_CMAKE_OPTIONS >"$cache/build.log" 2>&1 \
+     && cmake --build . -j "$(nproc)" >>"$cache/build.log" 2>&1) \
+    || { tail -n 30 "$cache/build.log" >&2; die "LAMMPS build failed; see $cache/build.log"; }
+  echo "$LAMMPS_CMAKE_OPTIONS" > "$cache/.complete"
+}
