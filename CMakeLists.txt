@@ -56,6 +56,19 @@ function(isopack_plugin_module target outdir)
 endfunction()
 isopack_plugin_module(isopackplugin ${CMAKE_BINARY_DIR}/plugin)
 
+# FFTW3 (double precision), the FFT library LAMMPS is built with: compute structure/factor.
+find_path(FFTW3_INCLUDE_DIR fftw3.h)
+find_library(FFTW3_LIBRARY NAMES fftw3)
+if(NOT FFTW3_INCLUDE_DIR OR NOT FFTW3_LIBRARY)
+  message(FATAL_ERROR "FFTW3 not found (fftw3.h, libfftw3): install libfftw3-dev or set FFTW3_INCLUDE_DIR and FFTW3_LIBRARY")
+endif()
+function(isopack_link_fftw target)
+  target_include_directories(${target} PRIVATE ${FFTW3_INCLUDE_DIR})
+  target_link_libraries(${target} PRIVATE ${FFTW3_LIBRARY})
+endfunction()
+isopack_link_fftw(isopack_styles)
+isopack_link_fftw(isopackplugin)
+
 if(NOT ISOPACK_TESTS)
   return()
 endif()
@@ -68,6 +81,7 @@ file(GLOB ISOPACK_UNIT_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/unit/
 add_executable(isopack_unit_tests ${ISOPACK_UNIT_TESTS})
 target_include_directories(isopack_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(isopack_unit_tests PRIVATE GTest::gtest_main)
+isopack_link_fftw(isopack_unit_tests)    # structure_factor.h
 add_test(NAME unit COMMAND isopack_unit_tests)
 
 # ------------------------------- integration tests: a LAMMPS instance in-process
@@ -86,10 +100,12 @@ file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
 target_link_libraries(isopack_lammps_tests PRIVATE ${LAMMPS_LIBRARY} MPI::MPI_CXX GTest::gtest)
 set_target_properties(isopack_lammps_tests PROPERTIES BUILD_RPATH ${LAMMPS_BINARY_DIR})
 add_dependencies(isopack_lammps_tests isopackplugin)
+isopack_link_fftw(isopack_lammps_tests)    # structure_factor.h as the reference
 
 # The same plugin, built as if for another LAMMPS version: the host must refuse it.
 isopack_plugin_module(isopack_mismatch_test ${CMAKE_BINARY_DIR}/mismatch)
 target_compile_definitions(isopack_mismatch_test PRIVATE ISOPACK_PRETEND_BUILT_VERSION="1 Jan 2001")
+isopack_link_fftw(isopack_mismatch_test)
 
 find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec)
 set(ISOPACK_MPIRUN ${MPIEXEC_EXECUTABLE} -np 2 --oversubscribe --allow-run-as-root)

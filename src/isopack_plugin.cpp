@@ -8,6 +8,10 @@
 #include "version.h"
 
 #include "host_check.h"
+#include "compute_contact_local.h"
+#include "compute_packing.h"
+#include "compute_structure_factor.h"
+#include "fix_press_quasistatic.h"
 #include "pair_gran_hertz_mindlin.h"
 
 #include <vector>
@@ -44,6 +48,14 @@ std::vector<StyleEntry> isopack_styles()
   return {
       {"pair", "gran/hertz/mindlin", "Hertz-Mindlin contact law of Agnolin & Roux",
        (void *) &create_pair<Pair, PairGranHertzMindlin>},
+      {"compute", "packing", "coordination, force moments, friction mobilisation, energy of a packing",
+       (void *) &create_style<Compute, ComputePacking>},
+      {"compute", "contact/local", "one row per contact of gran/hertz/mindlin",
+       (void *) &create_style<Compute, ComputeContactLocal>},
+      {"compute", "structure/factor", "spherically averaged S(k) of the grain centres (FFTW)",
+       (void *) &create_style<Compute, ComputeStructureFactor>},
+      {"fix", "press/quasistatic", "stress-controlled periodic cell with the equilibrium test of Agnolin & Roux",
+       (void *) &create_style<Fix, FixPressQuasistatic>},
   };
 }
 

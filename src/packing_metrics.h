@@ -212,13 +212,13 @@ inline PackingMetrics packing_metrics(const GrainSums &grains, const ContactMome
 // Serial driver: one grain list, one contact list (each contact once). contact_grains[k] holds the
 // indices of the two grains of contact k; per-grain counts of force-carrying contacts are returned
 // in carrying_per_grain when it is not null. distance: centre distance of each contact.
-struct Grain {
+struct GrainSample {
   double radius;
   double reduced_modulus;
   double kinetic_virial;
 };
 
-inline PackingMetrics measure_packing(const std::vector<Grain> &grains, const std::vector<ContactSample> &contacts,
+inline PackingMetrics measure_packing(const std::vector<GrainSample> &grains, const std::vector<ContactSample> &contacts,
                                       const std::vector<std::array<int, 2>> &contact_grains,
                                       const std::vector<double> &total_normal_force,
                                       const std::vector<double> &distance, double cell_volume,

@@ -1,0 +1,46 @@
+"""Command line: python3 -m analysis RUN_DIR... [--out DIR] [--only FIGURE...]."""
+import argparse
+import os
+import sys
+
+from . import AnalysisError
+from .analyse import analyse_runs
+from .figures import FIGURES
+from .report import write_report
+from .tables import checks, energy_rows, write_states, write_table_one
+
+
+def parse(argv):
+    parser = argparse.ArgumentParser(prog="analysis", description="Tables, figures and report.md for IsoPack "
+                                     "runs (doc/analysis.md). Without --out each run is analysed on its own "
+                                     "into RUN_DIR/analysis; with --out the runs are pooled.")
+    parser.add_argument("runs", nargs="+", metavar="RUN_DIR")
+    parser.add_argument("--out", help="output directory (pools all runs given)")
+    parser.add_argument("--only", nargs="+", choices=sorted(FIGURES), metavar="FIGURE",
+                        help="make only these figures (choices: %(choices)s)")
+    parser.add_argument("--seed", type=int, default=1, help="seed of the rattler pushing directions")
+    return parser.parse_args(argv)
+
+
+def run(run_dirs, out_dir, figures=None, seed=1):
+    """Analyse `run_dirs` pooled into `out_dir`; returns the path of report.md."""
+    analysis = analyse_runs(run_dirs, seed)
+    figure_dir = os.path.join(out_dir, "figures")
+    os.makedirs(figure_dir, exist_ok=True)
+    figure_paths = {name: FIGURES[name](analysis, figure_dir) for name in (figures or FIGURES)}
+    table_paths = write_table_one(analysis, out_dir) + write_states(analysis, out_dir)
+    return write_report(analysis, out_dir, figure_paths, table_paths, checks(analysis), energy_rows(analysis),
+                        run_dirs)
+
+
+def main(argv=None):
+    args = parse(sys.argv[1:] if argv is None else argv)
+    try:
+        jobs = [(args.runs, args.out)] if args.out else [([r], os.path.join(r, "analysis")) for r in args.runs]
+        for runs, out in jobs:
+            report = run(runs, out, args.only, args.seed)
+            print(f"analysis: wrote {report}")
+    except AnalysisError as error:
+        print(f"analysis: error: {error}", file=sys.stderr)
+        return 2
+    return 0

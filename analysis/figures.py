@@ -1,0 +1,299 @@
+"""Paper II's figures (PNG and PDF), in its layout: log pressure axis, kappa^-1 on top, Table I
+values as reference markers."""
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt    # noqa: E402
+import numpy as np                 # noqa: E402
+
+from . import curves               # noqa: E402
+from .reference import TABLE_I     # noqa: E402
+
+STYLE = {"A": ("tab:red", "x"), "B": ("tab:blue", "*"), "C": ("black", "s"), "D": ("tab:green", "s"),
+         "A0": ("tab:red", "o")}
+OTHER_COLOURS = ["tab:purple", "tab:orange", "tab:brown", "tab:cyan", "tab:olive", "tab:pink"]
+FORMATS = ("png", "pdf")
+FORCE_BINS = np.linspace(0.0, 5.0, 26)
+
+
+def style(analysis, series):
+    if series in STYLE:
+        return STYLE[series]
+    others = [s for s in analysis.series_names() if s not in STYLE]
+    return OTHER_COLOURS[others.index(series) % len(OTHER_COLOURS)], "d"
+
+
+def pressure_axis(ax, analysis):
+    """Log P axis, with the kappa^-1 = (P/E~)^(2/3) axis on top (eq. 6)."""
+    modulus = analysis.material.plane_modulus
+    ax.set_xscale("log")
+    ax.set_xlabel("P (Pa)")
+    top = ax.secondary_xaxis("top", functions=(lambda p: (np.clip(p, 1e-30, None) / modulus) ** (2.0 / 3.0),
+                                               lambda k: modulus * np.clip(k, 1e-30, None) ** 1.5))
+    top.set_xlabel(r"$\kappa^{-1}$")
+    return top
+
+
+def plot_cycle(ax, analysis, series, name, scale=1.0, label_suffix=""):
+    colour, marker = style(analysis, series)
+    for branch, line, face in (("up", "-", colour), ("down", ":", "none")):
+        p, mean, std = curves.curve(analysis, series, branch, curves.metric(name))
+        if len(p) == 0:
+            continue
+        ax.errorbar(p, mean * scale, yerr=std * scale, color=colour, marker=marker, markerfacecolor=face,
+                    linestyle=line, capsize=2, label=f"{series} {branch}{label_suffix}")
+
+
+def paper_markers(ax, analysis, name, scale=1.0):
+    """Table I values at the initial pressure of each analysed series the paper has."""
+    labelled = False
+    for series in analysis.series_names():
+        if series not in TABLE_I or name not in TABLE_I[series]:
+            continue
+        value, spread = TABLE_I[series][name]
+        colour, _ = style(analysis, series)
+        ax.errorbar([TABLE_I[series]["P"]], [value * scale], yerr=None if spread is None else [spread * scale],
+                    marker="*", markersize=13, markerfacecolor="none", markeredgecolor=colour, color=colour,
+                    linestyle="none", label=None if labelled else "paper, Table I")
+        labelled = True
+
+
+def save(fig, out_dir, stem):
+    # fixed margins: tight or constrained layout redo every log-axis tick several times (slow)
+    width, height = fig.get_size_inches()
+    fig.subplots_adjust(left=0.9 / width, right=1.0 - 0.25 / width, top=1.0 - 0.95 / height,
+                        bottom=0.6 / height, hspace=0.75, wspace=0.3)
+    paths = []
+    for extension in FORMATS:
+        path = os.path.join(out_dir, f"{stem}.{extension}")
+        fig.savefig(path, dpi=100)
+        paths.append(path)
+    plt.close(fig)
+    return paths
+
+
+def _cycle_figure(analysis, out_dir, stem, panels, title):
+    fig, axes = plt.subplots(len(panels), 1, figsize=(6.4, 3.6 * len(panels)), squeeze=False)
+    for ax, (name, ylabel, scale) in zip(axes[:, 0], panels):
+        for series in analysis.series_names():
+            plot_cycle(ax, analysis, series, name, scale)
+        paper_markers(ax, analysis, name, scale)
+        pressure_axis(ax, analysis)
+        ax.set_ylabel(ylabel)
+        ax.legend(fontsize=7)
+    axes[0, 0].set_title(title, fontsize=9)
+    return save(fig, out_dir, stem)
+
+
+def fig01_phi(analysis, out_dir):
+    return _cycle_figure(analysis, out_dir, "fig01_phi", [("phi", r"$\Phi$", 1.0)],
+                         "Fig. 1: solid fraction along the cycle")
+
+
+def fig02_zstar_x0(analysis, out_dir):
+    return _cycle_figure(analysis, out_dir, "fig02_zstar_x0",
+                         [("zstar", r"$z^*$", 1.0), ("x0", r"$x_0$ (%)", 100.0)],
+                         "Fig. 2: backbone coordination number (a) and rattler fraction (b)")
+
+
+def fig03_cycles_A(analysis, out_dir):
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    chosen = [s for s in analysis.series_names() if s.startswith("A")] or analysis.series_names()
+    for series in chosen:
+        plot_cycle(ax, analysis, series, "zstar")
+    pressure_axis(ax, analysis)
+    ax.set_ylabel(r"$z^*$")
+    ax.set_title("Fig. 3: z* in cycles of A, A0 and shorter A cycles", fontsize=9)
+    ax.legend(fontsize=7)
+    return save(fig, out_dir, "fig03_cycles_A")
+
+
+def fig04_Z2_M1_M2(analysis, out_dir):
+    return _cycle_figure(analysis, out_dir, "fig04_Z2_M1_M2",
+                         [("M2", r"$M_2$", 1.0), ("M1", r"$M_1$", 1.0), ("Z2", r"$Z(2)$", 1.0)],
+                         "Fig. 4: (top to bottom) M2, M1, Z(2)")
+
+
+def fig05_force_distribution(analysis, out_dir):
+    names = analysis.series_names()
+    fig, axes = plt.subplots(len(names), 1, figsize=(6.0, 3.2 * len(names)), squeeze=False)
+    centres = 0.5 * (FORCE_BINS[1:] + FORCE_BINS[:-1])
+    for ax, series in zip(axes[:, 0], names):
+        for pressure in curves.loading_pressures(analysis, series):
+            forces = curves.pooled_forces(analysis, series, pressure)
+            if len(forces) == 0:
+                continue
+            density, _ = np.histogram(forces, bins=FORCE_BINS)
+            ax.plot(centres, density / (len(forces) * np.diff(FORCE_BINS)), marker=".",
+                    label=f"P = {pressure / 1e3:g} kPa")
+        ax.set_yscale("log")
+        ax.set_xlabel(r"$f = N/\langle N\rangle$")
+        ax.set_ylabel(f"P(f), series {series}")
+        ax.legend(fontsize=7)
+    axes[0, 0].set_title("Fig. 5: normal force distributions at growing P", fontsize=9)
+    return save(fig, out_dir, "fig05_force_distribution")
+
+
+def fig06_dphi_irr(analysis, out_dir):
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for series in analysis.series_names():
+        p, mean, std = curves.compaction_curve(analysis, series)
+        if len(p):
+            colour, marker = style(analysis, series)
+            ax.errorbar(p, mean, yerr=std, color=colour, marker=marker, capsize=2, label=series)
+    ax.axhline(0.0, color="grey", linewidth=0.5)
+    pressure_axis(ax, analysis)
+    ax.set_ylabel(r"$\Delta\Phi_{irr}$ = $\Phi$(down) $-$ $\Phi$(up)")
+    ax.set_title("Fig. 6: irreversible change of solid fraction", fontsize=9)
+    ax.legend(fontsize=7)
+    return save(fig, out_dir, "fig06_dphi_irr")
+
+
+def fig07_pair_correlation(analysis, out_dir):
+    names = analysis.series_names()
+    fig, axes = plt.subplots(2, len(names), figsize=(5.2 * len(names), 7.0), squeeze=False)
+    for column, series in enumerate(names):
+        for pressure in curves.loading_pressures(analysis, series):
+            profile = curves.mean_profile(analysis, series, pressure, "pair_g")
+            r = _first_state(analysis, series).pair_r[:len(profile[0])]
+            label = f"{pressure / 1e3:g} kPa"
+            axes[0, column].plot(r, profile[0], linewidth=0.8, label=label)
+            axes[1, column].plot(r * (profile[1] / profile[2]) ** (1.0 / 3.0), profile[0], linewidth=0.8,
+                                 label=label)
+        for row in range(2):
+            # the contact peak (height ~ 1/bin width) is clipped to show the shells beyond it
+            axes[row, column].set_xlim(0.9, None)
+            axes[row, column].set_ylim(0.0, 5.0)
+        axes[0, column].set_xlabel("r / a")
+        axes[1, column].set_xlabel(r"$r^*/a = (r/a)(\Phi/\Phi_0)^{1/3}$")
+        for row in range(2):
+            axes[row, column].set_ylabel(f"g, series {series}")
+            axes[row, column].legend(fontsize=7)
+    axes[0, 0].set_title("Fig. 7: g(r) raw (a) and rescaled (b); contact peak clipped", fontsize=9)
+    return save(fig, out_dir, "fig07_pair_correlation")
+
+
+def _first_state(analysis, series):
+    return analysis.samples_of(series)[0]["up"][0]
+
+
+def _gap_figure(analysis, out_dir, stem, attribute, label, title):
+    names = analysis.series_names()
+    fig, axes = plt.subplots(1, len(names), figsize=(5.2 * len(names), 4.0), squeeze=False)
+    h = analysis.gap_grid
+    for ax, series in zip(axes[0], names):
+        for pressure in curves.loading_pressures(analysis, series):
+            z, phi, phi0 = curves.mean_profile(analysis, series, pressure, attribute)
+            ax.plot((phi / phi0) ** (1.0 / 3.0) * (1.0 + h) - 1.0, z, label=f"{pressure / 1e3:g} kPa")
+        ax.set_xlabel(r"$h^*/a = (\Phi/\Phi_0)^{1/3}(1 + h/a) - 1$")
+        ax.set_ylabel(f"{label}, series {series}")
+        ax.set_xlim(0.0, h[-1])
+        ax.legend(fontsize=7)
+    axes[0, 0].set_title(title, fontsize=9)
+    return save(fig, out_dir, stem)
+
+
+def fig08_z_one(analysis, out_dir):
+    return _gap_figure(analysis, out_dir, "fig08_z_one", "z_one", r"$z_I(h)$",
+                       "Fig. 8: gap-dependent coordination z_I, equilibrated positions")
+
+
+def fig09_z_two(analysis, out_dir):
+    return _gap_figure(analysis, out_dir, "fig09_z_two", "z_two", r"$z_{II}(h)$",
+                       "Fig. 9: z_II, rattlers pushed against the backbone")
+
+
+def fig10_z_prediction(analysis, out_dir):
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for series in analysis.series_names():
+        colour, marker = style(analysis, series)
+        for name, pushed, face in (("z", False, colour), ("zII0", True, "none")):
+            p, mean, std = curves.curve(analysis, series, "up", curves.metric(name))
+            ax.errorbar(p, mean, yerr=std, color=colour, marker=marker, markerfacecolor=face, linestyle="none",
+                        capsize=2, label=f"{series} {'z' if name == 'z' else 'z_II(0)'} measured")
+            prediction = curves.shrinking_prediction(analysis, series, pushed)
+            ax.plot(prediction["P"], prediction["z"], color=colour, linestyle=":" if pushed else "--",
+                    label=f"{series} {'z' if name == 'z' else 'z_II(0)'} predicted")
+    pressure_axis(ax, analysis)
+    ax.set_ylabel("z")
+    ax.set_title("Fig. 10: z and z_II(0) on loading vs homogeneous shrinking", fontsize=9)
+    ax.legend(fontsize=7)
+    return save(fig, out_dir, "fig10_z_prediction")
+
+
+def fig11_phi_prediction(analysis, out_dir):
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for series in analysis.series_names():
+        colour, marker = style(analysis, series)
+        p, mean, std = curves.curve(analysis, series, "up", curves.metric("phi"))
+        ax.errorbar(p, mean, yerr=std, color=colour, marker=marker, linestyle="none", capsize=2,
+                    label=f"{series} measured")
+        prediction = curves.shrinking_prediction(analysis, series)
+        ax.plot(prediction["P_pred"], prediction["phi"], color=colour, linestyle=":", label=f"{series} predicted")
+    pressure_axis(ax, analysis)
+    ax.set_ylabel(r"$\Phi$")
+    ax.set_title("Fig. 11: Phi on loading vs homogeneous shrinking", fontsize=9)
+    ax.legend(fontsize=7)
+    return save(fig, out_dir, "fig11_phi_prediction")
+
+
+def fig12_z_phi_unloading(analysis, out_dir):
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for series in analysis.series_names():
+        colour, marker = style(analysis, series)
+        phi = curves.curve(analysis, series, "down", curves.metric("phi"))
+        z = curves.curve(analysis, series, "down", curves.metric("z"))
+        ax.errorbar(phi[1], z[1], xerr=phi[2], yerr=z[2], color=colour, marker=marker, linestyle="none",
+                    capsize=2, label=f"{series} measured")
+        prediction = curves.expansion_prediction(analysis, series)
+        ax.plot(prediction["phi"], prediction["z"], color=colour, linestyle=":", label=f"{series} predicted")
+    ax.set_xlabel(r"$\Phi$")
+    ax.set_ylabel("z")
+    ax.set_title("Fig. 12: z vs Phi on unloading vs homogeneous expansion", fontsize=9)
+    ax.legend(fontsize=7)
+    return save(fig, out_dir, "fig12_z_phi_unloading")
+
+
+def fig13_z_pressure_unloading(analysis, out_dir):
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for series in analysis.series_names():
+        colour, marker = style(analysis, series)
+        p, mean, std = curves.curve(analysis, series, "down", curves.metric("z"))
+        ax.errorbar(p, mean, yerr=std, color=colour, marker=marker, linestyle="none", capsize=2,
+                    label=f"{series} measured")
+        prediction = curves.expansion_prediction(analysis, series)
+        positive = prediction["P_pred"] > 0
+        ax.plot(prediction["P_pred"][positive], prediction["z"][positive], color=colour, linestyle=":",
+                label=f"{series} predicted")
+    pressure_axis(ax, analysis)
+    ax.set_ylabel("z")
+    ax.set_title("Fig. 13: z vs P on unloading vs homogeneous expansion", fontsize=9)
+    ax.legend(fontsize=7)
+    return save(fig, out_dir, "fig13_z_pressure_unloading")
+
+
+FIGURES = {f.__name__: f for f in (fig01_phi, fig02_zstar_x0, fig03_cycles_A, fig04_Z2_M1_M2,
+                                   fig05_force_distribution, fig06_dphi_irr, fig07_pair_correlation,
+                                   fig08_z_one, fig09_z_two, fig10_z_prediction, fig11_phi_prediction,
+                                   fig12_z_phi_unloading, fig13_z_pressure_unloading)}
+
+CAPTIONS = {
+    "fig01_phi": "Solid fraction Phi against P (kappa^-1 on top), loading (filled, solid) and unloading "
+                 "(hollow, dotted); stars: Table I.",
+    "fig02_zstar_x0": "Backbone coordination number z* and rattler fraction x0 along the cycle.",
+    "fig03_cycles_A": "z* along the cycles of series A, A0 and shorter A cycles (series named A...).",
+    "fig04_Z2_M1_M2": "Force-distribution width Z(2) and friction mobilisation M1, M2 along the cycle.",
+    "fig05_force_distribution": "Normal force distributions P(f), f = N/<N>, at the loading pressures.",
+    "fig06_dphi_irr": "Delta Phi_irr(P) = Phi(down) - Phi(up) at equal P.",
+    "fig07_pair_correlation": "g(r) at the loading pressures, against r/a and against r* = r (Phi/Phi0)^(1/3).",
+    "fig08_z_one": "z_I(h) against the rescaled gap h*, equilibrated positions.",
+    "fig09_z_two": "z_II(h) against h*, every rattler pushed against the backbone (three contacts).",
+    "fig10_z_prediction": "Measured z and z_II(0) on loading, and their homogeneous-shrinking predictions.",
+    "fig11_phi_prediction": "Measured Phi(P) on loading, and Phi against the pressure predicted by shrinking "
+                            "the loosest state with the Hertz law.",
+    "fig12_z_phi_unloading": "z against Phi on unloading, and the homogeneous-expansion prediction from the "
+                             "top state.",
+    "fig13_z_pressure_unloading": "z against P on unloading, and the expansion prediction (z, P).",
+}

@@ -1,0 +1,156 @@
+"""Readers for what a run writes (doc/data-formats.md): summary.tsv and LAMMPS text dumps."""
+import csv
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import AnalysisError
+
+SUMMARY_REQUIRED = ["series", "sample", "leg", "P", "state", "E", "nu"]
+SUMMARY_TEXT_COLUMNS = {"series", "leg", "state"}
+GRAIN_REQUIRED = ["id", "radius", "x", "y", "z"]
+CONTACT_REQUIRED = ["id1", "id2", "N", "Tx", "Ty", "Tz", "h"]
+
+
+@dataclass
+class Snapshot:
+    """The last snapshot of a LAMMPS text dump: box and one named column per ITEM field."""
+    path: str
+    timestep: int
+    box_lo: np.ndarray
+    box_hi: np.ndarray
+    columns: dict
+
+    @property
+    def box_lengths(self):
+        return self.box_hi - self.box_lo
+
+    def column(self, name):
+        if name not in self.columns:
+            raise AnalysisError(f"{self.path}: column '{name}' missing (has: {' '.join(self.columns)})")
+        return self.columns[name]
+
+    def __len__(self):
+        return len(next(iter(self.columns.values()))) if self.columns else 0
+
+
+def read_summary(run_dir):
+    """Rows of summary.tsv as dicts, numbers converted; columns selected by name."""
+    path = os.path.join(run_dir, "summary.tsv")
+    if not os.path.isfile(path):
+        raise AnalysisError(f"{path}: file missing (is '{run_dir}' a run directory?)")
+    with open(path, newline="") as handle:
+        reader = csv.DictReader(handle, delimiter="\t")
+        header = reader.fieldnames or []
+        missing = [name for name in SUMMARY_REQUIRED if name not in header]
+        if missing:
+            raise AnalysisError(f"{path}: column '{missing[0]}' missing (has: {' '.join(header)})")
+        rows = [_typed_row(row, path, number) for number, row in enumerate(reader, start=2)]
+    if not rows:
+        raise AnalysisError(f"{path}: no rows")
+    return rows
+
+
+def _typed_row(row, path, line_number):
+    typed = {}
+    for name, text in row.items():
+        if name is None:
+            raise AnalysisError(f"{path}:{line_number}: more fields than header columns")
+        text = (text or "").strip()
+        if name in SUMMARY_TEXT_COLUMNS:
+            typed[name] = text
+            continue
+        try:
+            typed[name] = float(text) if text not in ("", "nan", "NA") else float("nan")
+        except ValueError:
+            raise AnalysisError(f"{path}:{line_number}: column '{name}' holds '{text}', expected a number")
+    typed["sample"] = int(typed["sample"])
+    return typed
+
+
+def read_dump(path, required=()):
+    """Last snapshot of a LAMMPS text dump (`dump custom` ITEM: ATOMS or `dump local` ITEM: ENTRIES)."""
+    if not os.path.isfile(path):
+        raise AnalysisError(f"{path}: file missing")
+    with open(path) as handle:
+        lines = handle.read().splitlines()
+    starts = [k for k, line in enumerate(lines) if line.startswith("ITEM: TIMESTEP")]
+    if not starts:
+        raise AnalysisError(f"{path}: not a LAMMPS text dump (no 'ITEM: TIMESTEP')")
+    snapshot = _parse_snapshot(path, lines[starts[-1]:])
+    for name in required:
+        snapshot.column(name)
+    return snapshot
+
+
+def _parse_snapshot(path, lines):
+    items = {}
+    k = 0
+    while k < len(lines):
+        line = lines[k]
+        if not line.startswith("ITEM: "):
+            raise AnalysisError(f"{path}: expected an ITEM line, found '{line[:60]}'")
+        key = line[6:]
+        if key.startswith("TIMESTEP"):
+            items["timestep"] = int(_body(path, lines, k, 1)[0])
+            k += 2
+        elif key.startswith("NUMBER OF"):
+            items["count"] = int(_body(path, lines, k, 1)[0])
+            k += 2
+        elif key.startswith("BOX BOUNDS"):
+            items["box"] = _box(path, key, _body(path, lines, k, 3))
+            k += 4
+        elif key.startswith("ATOMS") or key.startswith("ENTRIES"):
+            names = key.split()[1:]
+            count = items.get("count")
+            if count is None:
+                raise AnalysisError(f"{path}: no 'ITEM: NUMBER OF ...' before the data")
+            items["columns"] = _table(path, names, _body(path, lines, k, count))
+            break
+        else:
+            raise AnalysisError(f"{path}: unknown item 'ITEM: {key}'")
+    for needed in ("timestep", "box", "columns"):
+        if needed not in items:
+            raise AnalysisError(f"{path}: incomplete dump, no {needed} item")
+    lo, hi = items["box"]
+    return Snapshot(path, items["timestep"], lo, hi, items["columns"])
+
+
+def _body(path, lines, k, count):
+    body = lines[k + 1:k + 1 + count]
+    if len(body) < count:
+        raise AnalysisError(f"{path}: '{lines[k]}' expects {count} lines, file ends after {len(body)}")
+    return body
+
+
+def _box(path, key, body):
+    flags = key.split()[2:]
+    if len(flags) != 3 or any(flag != "pp" for flag in flags):
+        raise AnalysisError(f"{path}: box must be orthogonal and periodic ('BOX BOUNDS pp pp pp'), got '{key}'")
+    bounds = np.array([[float(v) for v in line.split()[:2]] for line in body])
+    return bounds[:, 0], bounds[:, 1]
+
+
+def _table(path, names, body):
+    if not names:
+        raise AnalysisError(f"{path}: the ATOMS/ENTRIES item names no columns")
+    if not body:
+        return {name: np.zeros(0) for name in names}
+    try:
+        data = np.array([line.split() for line in body], dtype=float)
+    except ValueError:
+        raise AnalysisError(f"{path}: non-numeric or ragged data under '{' '.join(names)}'")
+    if data.ndim != 2 or data.shape[1] != len(names):
+        raise AnalysisError(f"{path}: rows have {data.shape[-1]} fields, header names {len(names)}")
+    return {name: data[:, k] for k, name in enumerate(names)}
+
+
+def state_paths(run_dir, state):
+    base = os.path.join(run_dir, "states", state)
+    return base + ".grains", base + ".contacts"
+
+
+def read_state(run_dir, state):
+    grains_path, contacts_path = state_paths(run_dir, state)
+    return (read_dump(grains_path, GRAIN_REQUIRED), read_dump(contacts_path, CONTACT_REQUIRED))

@@ -1,0 +1,120 @@
+"""One equilibrated state: grains and contacts as arrays, contacts indexed into the grain arrays."""
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import AnalysisError
+from .readers import read_state
+
+
+@dataclass
+class Material:
+    youngs_modulus: float
+    poisson_ratio: float
+
+    @property
+    def plane_modulus(self):
+        """E~ = E / (1 - nu^2)."""
+        return self.youngs_modulus / (1.0 - self.poisson_ratio ** 2)
+
+    @property
+    def stiffness_ratio(self):
+        """alpha_T = K_T / K_N = (2 - 2 nu) / (2 - nu), eq. (2)."""
+        return (2.0 - 2.0 * self.poisson_ratio) / (2.0 - self.poisson_ratio)
+
+
+@dataclass
+class Grains:
+    ids: np.ndarray
+    radii: np.ndarray
+    positions: np.ndarray        # wrapped into [0, L), origin at box_lo
+    box: np.ndarray              # side lengths L_alpha
+    masses: np.ndarray = None
+    velocities: np.ndarray = None
+
+    @property
+    def count(self):
+        return len(self.ids)
+
+    @property
+    def volume(self):
+        return float(np.prod(self.box))
+
+    @property
+    def mean_diameter(self):
+        return 2.0 * float(np.mean(self.radii))
+
+    def minimum_image(self, delta):
+        return delta - self.box * np.round(delta / self.box)
+
+
+@dataclass
+class Contacts:
+    i: np.ndarray                # indices into Grains arrays (id1)
+    j: np.ndarray                # (id2)
+    normal_force: np.ndarray     # N, elastic
+    viscous_force: np.ndarray    # N_v, signed along n (zeros when not written)
+    tangential: np.ndarray       # T on id1, shape (m, 3)
+    overlap: np.ndarray          # h
+
+    @property
+    def count(self):
+        return len(self.i)
+
+    @property
+    def tangential_magnitude(self):
+        return np.linalg.norm(self.tangential, axis=1)
+
+    def subset(self, mask):
+        return Contacts(self.i[mask], self.j[mask], self.normal_force[mask], self.viscous_force[mask],
+                        self.tangential[mask], self.overlap[mask])
+
+
+def wrap(positions, box):
+    wrapped = np.mod(positions, box)
+    wrapped[wrapped >= box] = 0.0    # np.mod can return box itself by round-off
+    return wrapped
+
+
+def grains_from_snapshot(snapshot):
+    lo, box = snapshot.box_lo, snapshot.box_lengths
+    xyz = np.column_stack([snapshot.column(c) for c in ("x", "y", "z")])
+    order = np.argsort(snapshot.column("id"))
+    velocities = None
+    if all(c in snapshot.columns for c in ("vx", "vy", "vz")):
+        velocities = np.column_stack([snapshot.columns[c] for c in ("vx", "vy", "vz")])[order]
+    masses = snapshot.columns["mass"][order] if "mass" in snapshot.columns else None
+    return Grains(snapshot.column("id")[order].astype(np.int64), snapshot.column("radius")[order],
+                  wrap(xyz[order] - lo, box), box.copy(), masses, velocities)
+
+
+def contacts_from_snapshot(snapshot, grains):
+    index = _index_of_ids(snapshot, grains)
+    count = len(snapshot)
+    i = index(snapshot.column("id1"))
+    j = index(snapshot.column("id2"))
+    viscous = snapshot.columns.get("Nv", np.zeros(count))
+    tangential = np.column_stack([snapshot.column(c) for c in ("Tx", "Ty", "Tz")]).reshape(count, 3)
+    return Contacts(i, j, snapshot.column("N"), viscous, tangential, snapshot.column("h"))
+
+
+def _index_of_ids(snapshot, grains):
+    def index(ids):
+        ids = ids.astype(np.int64)
+        if len(ids) == 0:
+            return np.zeros(0, dtype=np.int64)
+        position = np.clip(np.searchsorted(grains.ids, ids), 0, grains.count - 1)
+        unknown = grains.ids[position] != ids
+        if np.any(unknown):
+            raise AnalysisError(f"{snapshot.path}: contact names atom {ids[unknown][0]}, "
+                                "absent from the grain dump")
+        return position
+    return index
+
+
+def load_state(run_dir, state):
+    grain_dump, contact_dump = read_state(run_dir, state)
+    grains = grains_from_snapshot(grain_dump)
+    if grains.count == 0:
+        raise AnalysisError(f"{grain_dump.path}: no grains")
+    return grains, contacts_from_snapshot(contact_dump, grains)

@@ -1,0 +1,120 @@
+"""Table I (run next to paper), the per-state table and the consistency checks, as Markdown and CSV."""
+import csv
+import os
+
+import numpy as np
+
+from . import curves
+from .cycles import sample_average
+from .reference import ASSEMBLING, TABLE_COLUMNS, TABLE_I
+
+PERCENT = {"x0"}
+SUMMARY_COMPARED = ["phi", "z", "zstar", "x0", "Z2", "M1", "M2", "wtilde", "meanN", "Z53", "Z53t", "P_eq7"]
+STATE_COLUMNS = ["P", "P_virial", "kappa", "phi", "z", "zstar", "x0", "Z2", "Z53", "Z53t", "M1", "M2", "meanN",
+                 "wtilde", "wtilde_eq12", "P_eq7", "zI0", "zII0", "contacts", "n"]
+
+
+def table_one(analysis):
+    """Rows (series, source, samples, P, {column: (mean, std)}): the run's initial states, then the paper's."""
+    rows = []
+    for series in analysis.series_names():
+        initial = [sample["up"][0] for sample in analysis.samples_of(series) if sample["up"]]
+        values = {c: sample_average([s.metrics[c] for s in initial]) for c in TABLE_COLUMNS}
+        pressure = float(np.mean([s.row["P"] for s in initial]))
+        rows.append((series, "this run", len(initial), pressure, values))
+        if series in TABLE_I:
+            paper = {c: TABLE_I[series][c] for c in TABLE_COLUMNS}
+            rows.append((series, "paper II", 5, TABLE_I[series]["P"], paper))
+    return rows
+
+
+def _format(column, mean, std):
+    scale = 100.0 if column in PERCENT else 1.0
+    digits = {"phi": 4, "zstar": 3, "x0": 2, "Z2": 3, "M1": 3, "M2": 3}[column]
+    if mean is None or not np.isfinite(mean):
+        return "-"
+    text = f"{mean * scale:.{digits}f}"
+    return text + (f" ± {std * scale:.{digits}f}" if std is not None and np.isfinite(std) else "")
+
+
+def write_table_one(analysis, out_dir):
+    rows = table_one(analysis)
+    md = os.path.join(out_dir, "table1.md")
+    with open(md, "w") as out:
+        out.write("| series | source | samples | P (kPa) | Φ | z* | x0 (%) | Z(2) | M1 | M2 |\n")
+        out.write("|---|---|---|---|---|---|---|---|---|---|\n")
+        for series, source, samples, pressure, values in rows:
+            cells = [_format(c, *values[c]) for c in TABLE_COLUMNS]
+            out.write(f"| {series} | {source} | {samples} | {pressure / 1e3:g} | " + " | ".join(cells) + " |\n")
+        out.write("\nPaper's procedures: " + "; ".join(f"{k}: {v}" for k, v in ASSEMBLING.items()) + ".\n")
+    path = os.path.join(out_dir, "table1.csv")
+    with open(path, "w", newline="") as out:
+        writer = csv.writer(out)
+        writer.writerow(["series", "source", "samples", "P"] + [f"{c}{s}" for c in TABLE_COLUMNS
+                                                                  for s in ("", "_std")])
+        for series, source, samples, pressure, values in rows:
+            cells = []
+            for c in TABLE_COLUMNS:
+                mean, std = values[c]
+                cells += [_number(mean), _number(std)]
+            writer.writerow([series, source, samples, _number(pressure)] + cells)
+    return [md, path]
+
+
+def _number(value):
+    return "" if value is None or not np.isfinite(value) else f"{value:.8g}"
+
+
+def write_states(analysis, out_dir):
+    path = os.path.join(out_dir, "states.csv")
+    with open(path, "w", newline="") as out:
+        writer = csv.writer(out)
+        writer.writerow(["run", "series", "sample", "leg", "state"] + STATE_COLUMNS
+                        + [f"summary_{c}" for c in SUMMARY_COMPARED])
+        for s in analysis.states:
+            writer.writerow([s.run_dir, s.row["series"], s.row["sample"], s.row["leg"], s.row["state"]]
+                            + [_number(s.metrics[c]) for c in STATE_COLUMNS]
+                            + [_number(s.row.get(c, float("nan"))) for c in SUMMARY_COMPARED])
+    return [path]
+
+
+def checks(analysis):
+    """Consistency of each state with eqs. (7) and (12), with its dump and with summary.tsv."""
+    states = analysis.states
+    def spread(values):
+        values = np.array([v for v in values if np.isfinite(v)])
+        return (float(values.min()), float(values.max())) if len(values) else (float("nan"), float("nan"))
+    result = {
+        "eq7 P_eq7/P": spread(s.metrics["P_eq7"] / s.row["P"] for s in states),
+        "virial P/P imposed": spread(s.metrics["P_virial"] / s.row["P"] for s in states),
+        "eq12 w~/w~(eq12)": spread(s.metrics["wtilde"] / s.metrics["wtilde_eq12"] for s in states),
+        "<h^3/2> / (3 pi/(z Phi kappa^3/2))": spread(s.metrics["h32"] / s.metrics["h32_identity"] for s in states),
+        "dump overlap vs positions, max |dh|/a": spread(s.metrics["overlap_mismatch"] for s in states),
+        "contacts of pushed rattlers": spread(c for s in states for c in s.rattler_contacts),
+    }
+    flags = [s.row["equilibrated"] for s in states if "equilibrated" in s.row]
+    if flags:
+        unconverged = float(sum(1 for f in flags if f != 1))
+        result["states not equilibrated (summary.tsv, count)"] = (unconverged, unconverged)
+    for name in SUMMARY_COMPARED:
+        differences = [_relative(s.metrics[name], s.row[name]) for s in states if name in s.row]
+        if differences:
+            result[f"summary.tsv {name}: max relative difference"] = spread(differences)
+    return result
+
+
+def _relative(mine, theirs):
+    if not np.isfinite(theirs) and not np.isfinite(mine):
+        return 0.0
+    scale = max(abs(theirs), abs(mine), 1e-300)
+    return abs(mine - theirs) / scale
+
+
+def energy_rows(analysis):
+    rows = []
+    for series in analysis.series_names():
+        balances = curves.energy_balances(analysis, series)
+        if balances:
+            rows.append((series, len(balances), {k: sample_average([b[k] for b in balances])
+                                                 for k in balances[0]}))
+    return rows

@@ -1,0 +1,87 @@
+/* ----------------------------------------------------------------------
+   IsoPack: compute contact/local (doc/compute_contact_local.md).
+   Rows are the contact records of pair gran/hertz/mindlin flagged `counted`, so that each contact
+   appears once over all ranks, whatever newton_pair is and whichever ranks own its two grains.
+------------------------------------------------------------------------- */
+
+#include "compute_contact_local.h"
+
+#include "atom.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "pair_gran_hertz_mindlin.h"
+#include "update.h"
+
+#include <cmath>
+
+using namespace LAMMPS_NS;
+
+ComputeContactLocal::ComputeContactLocal(LAMMPS *lmp, int narg, char **arg) :
+    Compute(lmp, narg, arg), pair(nullptr), nmax(0), rows(nullptr)
+{
+  if (narg != 3) error->all(FLERR, "compute contact/local takes no arguments; usage: compute ID group contact/local");
+  local_flag = 1;
+  size_local_rows = 0;
+  size_local_cols = NCOLUMNS;
+}
+
+ComputeContactLocal::~ComputeContactLocal()
+{
+  memory->destroy(rows);
+}
+
+void ComputeContactLocal::init()
+{
+  pair = dynamic_cast<PairGranHertzMindlin *>(force->pair_match("gran/hertz/mindlin", 1));
+  if (!pair) error->all(FLERR, "compute contact/local requires pair_style gran/hertz/mindlin");
+  pair->request_contact_records();
+}
+
+void ComputeContactLocal::grow(int nrows)
+{
+  if (nrows <= nmax) return;
+  nmax = nrows + nrows / 2 + 16;
+  memory->destroy(rows);
+  memory->create(rows, nmax, NCOLUMNS, "contact/local:rows");
+  array_local = rows;
+}
+
+void ComputeContactLocal::compute_local()
+{
+  invoked_local = update->ntimestep;
+  if (pair->contact_records_timestep() != update->ntimestep)
+    error->all(FLERR,
+               "compute contact/local: contacts were last recorded at step {}, not at the current step {}; "
+               "evaluate the pair style first (e.g. run 0)",
+               pair->contact_records_timestep(), update->ntimestep);
+  const int *mask = atom->mask;
+  const auto &records = pair->contact_records();
+  grow(static_cast<int>(records.size()));
+  int count = 0;
+  for (const auto &r : records) {
+    if (!r.counted || !(mask[r.i] & groupbit) || !(mask[r.j] & groupbit)) continue;
+    double *row = rows[count++];
+    const double t = std::sqrt(r.tangential[0] * r.tangential[0] + r.tangential[1] * r.tangential[1] +
+                               r.tangential[2] * r.tangential[2]);
+    row[ID1] = static_cast<double>(r.tag_i);
+    row[ID2] = static_cast<double>(r.tag_j);
+    row[NORMAL] = r.normal_force;
+    row[VISCOUS] = r.viscous_force;
+    row[TX] = r.tangential[0];
+    row[TY] = r.tangential[1];
+    row[TZ] = r.tangential[2];
+    row[RATIO] = r.normal_force > 0.0 ? t / r.normal_force : 0.0;
+    row[OVERLAP] = r.overlap;
+    row[NX] = r.normal[0];
+    row[NY] = r.normal[1];
+    row[NZ] = r.normal[2];
+    row[SLIDING] = r.sliding ? 1.0 : 0.0;
+  }
+  size_local_rows = count;
+}
+
+double ComputeContactLocal::memory_usage()
+{
+  return static_cast<double>(nmax) * NCOLUMNS * sizeof(double);
+}

@@ -1,0 +1,84 @@
+// The equilibrium test of Agnolin & Roux, paper II section III A (physics.md section 2): a packing
+// under prescribed diagonal stresses Sigma_alpha is in equilibrium when, all at once,
+//   - every force coordinate on every grain is below eps_F = tol_F P a^2,
+//   - every moment coordinate on every grain is below eps_F a,
+//   - |sigma_alpha - Sigma_alpha| / Sigma_alpha < tol_S for alpha = 1, 2, 3,
+//   - the kinetic energy per grain (translational and rotational) is below eps_E = tol_E P a^3,
+// with P the mean prescribed stress, a the mean diameter. Pure and header-only.
+#ifndef ISOPACK_EQUILIBRIUM_TEST_H
+#define ISOPACK_EQUILIBRIUM_TEST_H
+
+#include <algorithm>
+#include <cmath>
+
+namespace isopack {
+
+struct EquilibriumTolerances {
+  double force = 1e-4;     // tol_F, in units of P a^2 (moments: P a^3)
+  double stress = 1e-4;    // tol_S, relative
+  double energy = 1e-7;    // tol_E, in units of P a^3 per grain
+};
+
+// Global measurements of one state, already reduced over all ranks.
+struct PackingMeasurement {
+  double max_force = 0.0;                   // largest |F_i^alpha| over grains
+  double max_moment = 0.0;                  // largest |M_i^alpha| over grains
+  double stress[3] = {0.0, 0.0, 0.0};       // sigma_alpha (eq. 5), compression positive
+  double target[3] = {0.0, 0.0, 0.0};       // Sigma_alpha > 0
+  double kinetic_energy_per_grain = 0.0;    // translational + rotational
+  double diameter = 0.0;                    // a, mean diameter
+};
+
+struct EquilibriumReport {
+  double force_ratio = 0.0;     // max force / (P a^2)
+  double moment_ratio = 0.0;    // max moment / (P a^3)
+  double stress_error = 0.0;    // max_alpha |sigma - Sigma| / Sigma
+  double energy_ratio = 0.0;    // kinetic energy per grain / (P a^3)
+  bool force_ok = false, moment_ok = false, stress_ok = false, energy_ok = false;
+  bool equilibrium() const { return force_ok && moment_ok && stress_ok && energy_ok; }
+  // All criteria but the kinetic energy hold.
+  bool static_criteria() const { return force_ok && moment_ok && stress_ok; }
+};
+
+inline double mean_target(const PackingMeasurement &m)
+{
+  return (m.target[0] + m.target[1] + m.target[2]) / 3.0;
+}
+
+inline double relative_stress_error(const PackingMeasurement &m)
+{
+  double error = 0.0;
+  for (int k = 0; k < 3; k++) error = std::max(error, std::fabs(m.stress[k] - m.target[k]) / m.target[k]);
+  return error;
+}
+
+inline EquilibriumReport assess_equilibrium(const PackingMeasurement &m, const EquilibriumTolerances &tol)
+{
+  const double pressure = mean_target(m);
+  const double force_unit = pressure * m.diameter * m.diameter;
+  const double moment_unit = force_unit * m.diameter;
+  EquilibriumReport report;
+  report.force_ratio = m.max_force / force_unit;
+  report.moment_ratio = m.max_moment / moment_unit;
+  report.stress_error = relative_stress_error(m);
+  report.energy_ratio = m.kinetic_energy_per_grain / moment_unit;
+  report.force_ok = report.force_ratio < tol.force;
+  report.moment_ok = report.moment_ratio < tol.force;
+  report.stress_ok = report.stress_error < tol.stress;
+  report.energy_ok = report.energy_ratio < tol.energy;
+  return report;
+}
+
+// Rattler spin (physics.md section 2, "A trap"): a grain without contact keeps its spin forever
+// since nothing exerts a torque on it. Its spin is released (set to zero) only when it is the last
+// obstacle to equilibrium: the force, moment and stress criteria hold, the kinetic energy does not,
+// and it would without the rotational energy of the contactless grains.
+inline bool release_rattler_spin(const EquilibriumReport &report, double energy_ratio_without_free_spin,
+                                 const EquilibriumTolerances &tol)
+{
+  return report.static_criteria() && !report.energy_ok && energy_ratio_without_free_spin < tol.energy;
+}
+
+}    // namespace isopack
+
+#endif

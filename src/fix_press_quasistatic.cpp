@@ -1,0 +1,562 @@
+/* ----------------------------------------------------------------------
+   IsoPack: fix press/quasistatic (doc/fix_press_quasistatic.md)
+------------------------------------------------------------------------- */
+
+#include "fix_press_quasistatic.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "compute.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "group.h"
+#include "input.h"
+#include "math_const.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "pair.h"
+#include "update.h"
+#include "variable.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+
+constexpr double SPHERE_INERTIA = 0.4;    // I = 0.4 m r^2
+
+const char *const AXIS_NAME[3] = {"x", "y", "z"};
+
+}    // namespace
+
+FixPressQuasistatic::FixPressQuasistatic(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), release_spin(true), pressure(nullptr), list(nullptr), mean_diameter(0.0),
+    mean_mass(0.0), grain_count(0), coordination(0.0), solid_fraction(0.0), rotational_energy_ratio(0.0),
+    spin_releases(0), network_losses(0)
+{
+  const std::string usage = "fix press/quasistatic: expected 'fix ID group press/quasistatic "
+                            "iso P | x Px y Py z Pz [imax I] [relax c] [tolerance force eF stress eS energy eE] "
+                            "[rattlers release|keep]'";
+  imax.value = cell.imax;
+  bool given[3] = {false, false, false};
+  int iarg = 3;
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    auto need = [&](int n) {
+      if (iarg + n >= narg) error->all(FLERR, "fix press/quasistatic: keyword '{}' needs {} value(s); {}", key, n, usage);
+    };
+    if (key == "iso") {
+      need(1);
+      for (int k = 0; k < 3; k++) {
+        parse_setting(targets[k], arg[iarg + 1], "iso");
+        given[k] = true;
+      }
+      iarg += 2;
+    } else if (key == "x" || key == "y" || key == "z") {
+      need(1);
+      const int k = key[0] - 'x';
+      parse_setting(targets[k], arg[iarg + 1], arg[iarg]);
+      given[k] = true;
+      iarg += 2;
+    } else if (key == "imax") {
+      need(1);
+      parse_setting(imax, arg[iarg + 1], "imax");
+      if (imax.variable.empty() && imax.value <= 0.0)
+        error->all(FLERR, "fix press/quasistatic: imax must be > 0, got {}", arg[iarg + 1]);
+      iarg += 2;
+    } else if (key == "relax") {
+      need(1);
+      cell.relaxation = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (cell.relaxation <= 0.0)
+        error->all(FLERR, "fix press/quasistatic: relax must be a number > 0, got {}", arg[iarg + 1]);
+      iarg += 2;
+    } else if (key == "rattlers") {
+      need(1);
+      const std::string value = arg[iarg + 1];
+      if (value != "release" && value != "keep")
+        error->all(FLERR, "fix press/quasistatic: rattlers expects 'release' or 'keep', got '{}'", value);
+      release_spin = value == "release";
+      iarg += 2;
+    } else if (key == "tolerance") {
+      iarg++;
+      int read = 0;
+      while (iarg + 1 < narg) {
+        const std::string which = arg[iarg];
+        double *slot = which == "force" ? &tolerances.force
+            : which == "stress"         ? &tolerances.stress
+            : which == "energy"         ? &tolerances.energy
+                                        : nullptr;
+        if (!slot) break;
+        *slot = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (*slot <= 0.0)
+          error->all(FLERR, "fix press/quasistatic: tolerance {} must be > 0, got {}", which, arg[iarg + 1]);
+        iarg += 2;
+        read++;
+      }
+      if (read == 0)
+        error->all(FLERR, "fix press/quasistatic: tolerance expects one or more of 'force eF', "
+                          "'stress eS', 'energy eE'");
+    } else {
+      error->all(FLERR, "fix press/quasistatic: unknown keyword '{}'; {}", key, usage);
+    }
+  }
+  for (int k = 0; k < 3; k++)
+    if (!given[k])
+      error->all(FLERR, "fix press/quasistatic: no target stress along {}: give 'iso P' or all of 'x Px y Py z Pz'",
+                 AXIS_NAME[k]);
+
+  if (domain->triclinic) error->all(FLERR, "fix press/quasistatic needs an orthogonal box, not a triclinic one");
+  if (!domain->xperiodic || !domain->yperiodic || !domain->zperiodic)
+    error->all(FLERR, "fix press/quasistatic needs a box periodic in x, y and z (boundary p p p)");
+  if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "fix press/quasistatic needs finite-size spheres with radius, omega and torque "
+                      "(atom_style sphere)");
+
+  box_change |= BOX_CHANGE_SIZE;
+  no_change_box = 1;
+  scalar_flag = 1;
+  vector_flag = 1;
+  size_vector = VECTOR_SIZE;
+  global_freq = 1;
+  extscalar = 0;
+  extvector = 0;
+  restart_global = 1;
+  nevery = 1;
+
+  for (int k = 0; k < 3; k++)
+    stress[k] = contact_stress[k] = stiffness[k] = strain_rate[k] = box_rate[k] = control_stress[k] =
+        control_stiffness[k] = 0.0;
+  control_step = -1;
+  for (int k = 0; k < 3; k++) target_now[k] = targets[k].value;
+
+  id_press = std::string(id) + "_press";
+  modify->add_compute(id_press + " all pressure NULL virial");
+}
+
+FixPressQuasistatic::~FixPressQuasistatic()
+{
+  if (modify) modify->delete_compute(id_press);
+  // the box no longer moves: the pair style must stop adding the affine velocity
+  if (domain)
+    for (int k = 0; k < 3; k++) domain->h_rate[k] = domain->h_ratelo[k] = 0.0;
+}
+
+int FixPressQuasistatic::setmask()
+{
+  return POST_INTEGRATE | END_OF_STEP;
+}
+
+void FixPressQuasistatic::parse_setting(Setting &setting, const char *arg, const char *keyword)
+{
+  if (utils::strmatch(arg, "^v_")) {
+    setting.variable = arg + 2;
+    return;
+  }
+  setting.variable.clear();
+  setting.value = utils::numeric(FLERR, arg, false, lmp);
+  if (setting.value <= 0.0)
+    error->all(FLERR, "fix press/quasistatic: {} expects a number > 0 or v_name, got {}", keyword, arg);
+}
+
+void FixPressQuasistatic::bind_variable(Setting &setting, const char *keyword)
+{
+  if (setting.variable.empty()) return;
+  setting.index = input->variable->find(setting.variable.c_str());
+  if (setting.index < 0)
+    error->all(FLERR, "fix press/quasistatic: variable '{}' given for {} does not exist", setting.variable, keyword);
+  if (!input->variable->equalstyle(setting.index))
+    error->all(FLERR, "fix press/quasistatic: variable '{}' given for {} must be equal-style", setting.variable,
+               keyword);
+}
+
+// An equal-style variable has the same value on every rank, so every rank takes this error together.
+double FixPressQuasistatic::current(const Setting &setting, const char *keyword, bool positive)
+{
+  if (setting.variable.empty()) return setting.value;
+  const double value = input->variable->compute_equal(setting.index);
+  if (positive && !(value > 0.0))
+    error->all(FLERR, "fix press/quasistatic: {} from variable '{}' is {}; it must be > 0", keyword,
+               setting.variable, value);
+  return value;
+}
+
+void FixPressQuasistatic::update_targets()
+{
+  for (int k = 0; k < 3; k++) target_now[k] = current(targets[k], AXIS_NAME[k], true);
+  cell.imax = current(imax, "imax", true);
+}
+
+double FixPressQuasistatic::mean_target() const
+{
+  return (target_now[0] + target_now[1] + target_now[2]) / 3.0;
+}
+
+void FixPressQuasistatic::check_box_fixes()
+{
+  for (const auto &other : modify->get_fix_list())
+    if (other != this && (other->box_change & (BOX_CHANGE_SIZE | BOX_CHANGE_SHAPE)))
+      error->all(FLERR, "fix press/quasistatic: fix {} (style {}) also changes the box; only one fix may", other->id,
+                 other->style);
+}
+
+void FixPressQuasistatic::init()
+{
+  if (domain->triclinic) error->all(FLERR, "fix press/quasistatic needs an orthogonal box, not a triclinic one");
+  if (!domain->xperiodic || !domain->yperiodic || !domain->zperiodic)
+    error->all(FLERR, "fix press/quasistatic needs a box periodic in x, y and z (boundary p p p)");
+  if (!force->pair)
+    error->all(FLERR, "fix press/quasistatic needs a pair style for the contacts (e.g. pair_style gran/hertz/mindlin)");
+  check_box_fixes();
+  for (int k = 0; k < 3; k++) bind_variable(targets[k], AXIS_NAME[k]);
+  bind_variable(imax, "imax");
+
+  pressure = modify->get_compute_by_id(id_press);
+  if (!pressure) error->all(FLERR, "fix press/quasistatic: its pressure compute {} is missing", id_press);
+
+  neighbor->add_request(this, NeighConst::REQ_SIZE);
+}
+
+void FixPressQuasistatic::init_list(int, NeighList *ptr)
+{
+  list = ptr;
+}
+
+void FixPressQuasistatic::setup(int)
+{
+  double local[3] = {0.0, 0.0, 0.0};
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) {
+      local[0] += 2.0 * atom->radius[i];
+      local[1] += atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+      local[2] += 1.0;
+    }
+  double total[3];
+  MPI_Allreduce(local, total, 3, MPI_DOUBLE, MPI_SUM, world);
+  if (total[2] == 0.0) error->all(FLERR, "fix press/quasistatic: group {} has no atoms", group->names[igroup]);
+  grain_count = static_cast<bigint>(total[2]);
+  mean_diameter = total[0] / total[2];
+  mean_mass = total[1] / total[2];
+
+  publish_box_rate();    // a restarted run uses the rate of the step written
+  measure();
+  // The set-up force evaluation uses full-step velocities where the step itself used half-step
+  // ones, so its viscous forces differ: the cell keeps the stress of the end of that step when it
+  // has one (a continued or restarted run), and stays on the trajectory of a continuous run.
+  if (control_step != update->ntimestep) keep_for_control();
+}
+
+/* ----------------------------------------------------------------------
+   cell step before the force evaluation (like fix nh), so that split runs equal continuous ones:
+   the rate comes from the stress measured at the end of the previous step
+------------------------------------------------------------------------- */
+
+void FixPressQuasistatic::post_integrate()
+{
+  update_targets();
+  const double nktv2p = force->nktv2p;
+  const double mass = mean_mass / force->ftm2v;    // so that F = m a holds in these units
+  const double pressure_now = mean_target() / nktv2p;
+  double new_length[3];
+  for (int k = 0; k < 3; k++) {
+    strain_rate[k] = isopack::controlled_strain_rate(control_stress[k] / nktv2p, target_now[k] / nktv2p,
+                                                     control_stiffness[k] / nktv2p, pressure_now, mean_diameter, mass,
+                                                     update->dt, cell);
+    new_length[k] = isopack::advance_length(domain->prd[k], strain_rate[k], update->dt);
+  }
+  remap_cell(new_length);
+}
+
+void FixPressQuasistatic::remap_cell(const double new_length[3])
+{
+  const int nlocal = atom->nlocal;
+  domain->x2lamda(nlocal);
+  for (int k = 0; k < 3; k++) {
+    const double centre = 0.5 * (domain->boxlo[k] + domain->boxhi[k]);
+    const double old_length = domain->prd[k];
+    domain->boxlo[k] = centre - 0.5 * new_length[k];
+    domain->boxhi[k] = centre + 0.5 * new_length[k];
+    box_rate[k] = (new_length[k] - old_length) / update->dt;    // LAMMPS: rate of the box lengths
+  }
+  domain->set_global_box();
+  domain->set_local_box();
+  domain->lamda2x(nlocal);
+  publish_box_rate();
+}
+
+void FixPressQuasistatic::publish_box_rate()
+{
+  for (int k = 0; k < 3; k++) {
+    domain->h_rate[k] = box_rate[k];
+    domain->h_ratelo[k] = -0.5 * box_rate[k];
+  }
+}
+
+void FixPressQuasistatic::end_of_step()
+{
+  measure();
+  keep_for_control();
+}
+
+void FixPressQuasistatic::keep_for_control()
+{
+  for (int k = 0; k < 3; k++) {
+    control_stress[k] = stress[k];
+    control_stiffness[k] = stiffness[k];
+  }
+  control_step = update->ntimestep;
+}
+
+/* ----------------------------------------------------------------------
+   everything the outputs and the next cell step need, reduced over all ranks
+------------------------------------------------------------------------- */
+
+void FixPressQuasistatic::measure()
+{
+  update_targets();
+  measure_stress();
+  measure_stiffness();
+  measure_solid_fraction();
+
+  double energy_without_free_spin = 0.0, rotational_energy = 0.0;
+  isopack::PackingMeasurement grains = measure_grains(energy_without_free_spin, rotational_energy);
+  report = isopack::assess_equilibrium(grains, tolerances);
+  const double energy_unit = mean_target() / force->nktv2p * std::pow(mean_diameter, 3);
+  if (release_spin &&
+      isopack::release_rattler_spin(report, energy_without_free_spin / grain_count / energy_unit, tolerances)) {
+    const double released = release_free_spin();
+    grains.kinetic_energy_per_grain -= released / grain_count;
+    rotational_energy -= released;
+    report = isopack::assess_equilibrium(grains, tolerances);
+    spin_releases++;
+  }
+  rotational_energy_ratio = rotational_energy / grain_count / energy_unit;
+
+  const bool extending = strain_rate[0] + strain_rate[1] + strain_rate[2] > 0.0;
+  const bool lost = network.update(coordination, extending);
+  if (lost) network_losses++;
+  if (lost && comm->me == 0)
+    error->warning(FLERR, "fix press/quasistatic: the contact network broke during a decompression at step {} "
+                          "(coordination number {:.3g}, target pressure {}): the packing is a gas, the protocol "
+                          "is no longer quasistatic",
+                   update->ntimestep, coordination, mean_target());
+
+  pressure->addstep(update->ntimestep + 1);
+}
+
+// eq. (5): contact virial from LAMMPS's pressure compute plus the kinetic term of the stored
+// velocities, which are the fluctuations since positions follow the cell affinely.
+void FixPressQuasistatic::measure_stress()
+{
+  pressure->compute_vector();
+  double local[3] = {0.0, 0.0, 0.0};
+  double **v = atom->v;
+  for (int i = 0; i < atom->nlocal; i++) {
+    const double mass = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+    for (int k = 0; k < 3; k++) local[k] += mass * v[i][k] * v[i][k];
+  }
+  double kinetic[3];
+  MPI_Allreduce(local, kinetic, 3, MPI_DOUBLE, MPI_SUM, world);
+  const double volume = domain->xprd * domain->yprd * domain->zprd;
+  for (int k = 0; k < 3; k++) {
+    contact_stress[k] = pressure->vector[k];
+    stress[k] = contact_stress[k] + kinetic[k] * force->mvv2e * force->nktv2p / volume;
+  }
+}
+
+// Affine stiffness of the contact network (cell_controller.h) from the overlapping pairs.
+void FixPressQuasistatic::measure_stiffness()
+{
+  isopack::AffineStiffnessSums sums;
+  double **x = atom->x;
+  double *radius = atom->radius;
+  const int nlocal = atom->nlocal;
+  const bool newton = force->newton_pair;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *neighbours = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = neighbours[jj] & NEIGHMASK;
+      const double delta[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+      const double distance_sq = delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2];
+      const double radius_sum = radius[i] + radius[j];
+      if (distance_sq >= radius_sum * radius_sum || distance_sq == 0.0) continue;
+      const double distance = std::sqrt(distance_sq);
+      const double normal[3] = {delta[0] / distance, delta[1] / distance, delta[2] / distance};
+      const double weight = (j < nlocal || newton) ? 1.0 : 0.5;
+      sums.add_contact(radius_sum - distance, distance, normal, radius[i] * radius[j] / radius_sum, weight);
+    }
+  }
+  isopack::AffineStiffnessSums global;
+  MPI_Allreduce(sums.stiffness_weight, global.stiffness_weight, 3, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(&sums.virial_weight, &global.virial_weight, 1, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(&sums.contacts, &global.contacts, 1, MPI_DOUBLE, MPI_SUM, world);
+  isopack::affine_stiffness(global, contact_stress[0] + contact_stress[1] + contact_stress[2], stiffness);
+  coordination = 2.0 * global.contacts / static_cast<double>(atom->natoms);
+}
+
+void FixPressQuasistatic::measure_solid_fraction()
+{
+  double local = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) local += std::pow(atom->radius[i], 3);
+  double total;
+  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
+  solid_fraction = 4.0 * MathConst::MY_PI / 3.0 * total / (domain->xprd * domain->yprd * domain->zprd);
+}
+
+// A contactless grain: no force and no torque at all from the last force evaluation.
+static bool contactless(const double *f, const double *torque)
+{
+  return f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0 && torque[0] == 0.0 && torque[1] == 0.0 && torque[2] == 0.0;
+}
+
+isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &energy_without_free_spin,
+                                                                double &rotational_energy)
+{
+  double **f = atom->f, **torque = atom->torque, **v = atom->v, **omega = atom->omega;
+  double local_max[2] = {0.0, 0.0};
+  double local_energy[3] = {0.0, 0.0, 0.0};    // translational, rotational, rotational of contactless
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double mass = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+    const double inertia = SPHERE_INERTIA * mass * atom->radius[i] * atom->radius[i];
+    for (int k = 0; k < 3; k++) {
+      local_max[0] = std::max(local_max[0], std::fabs(f[i][k]));
+      local_max[1] = std::max(local_max[1], std::fabs(torque[i][k]));
+    }
+    const double translational = 0.5 * mass * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    const double rotational =
+        0.5 * inertia * (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2]);
+    local_energy[0] += translational;
+    local_energy[1] += rotational;
+    if (contactless(f[i], torque[i])) local_energy[2] += rotational;
+  }
+  double global_max[2], energy[3];
+  MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(local_energy, energy, 3, MPI_DOUBLE, MPI_SUM, world);
+  const double mvv2e = force->mvv2e;
+
+  isopack::PackingMeasurement m;
+  m.max_force = global_max[0];
+  m.max_moment = global_max[1];
+  for (int k = 0; k < 3; k++) {
+    m.stress[k] = stress[k];
+    m.target[k] = target_now[k];
+  }
+  m.kinetic_energy_per_grain = (energy[0] + energy[1]) * mvv2e / grain_count;
+  m.diameter = mean_diameter;
+  // P in internal units (energy / volume) so that P a^2 is a force and P a^3 an energy
+  for (int k = 0; k < 3; k++) {
+    m.stress[k] /= force->nktv2p;
+    m.target[k] /= force->nktv2p;
+  }
+  energy_without_free_spin = (energy[0] + energy[1] - energy[2]) * mvv2e;
+  rotational_energy = energy[1] * mvv2e;
+  return m;
+}
+
+// Sets the spin of contactless grains to zero; returns the rotational energy removed (all ranks).
+double FixPressQuasistatic::release_free_spin()
+{
+  double **f = atom->f, **torque = atom->torque, **omega = atom->omega;
+  double local = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit) || !contactless(f[i], torque[i])) continue;
+    const double mass = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
+    const double inertia = SPHERE_INERTIA * mass * atom->radius[i] * atom->radius[i];
+    local += 0.5 * inertia * (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2]);
+    omega[i][0] = omega[i][1] = omega[i][2] = 0.0;
+  }
+  double total;
+  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
+  return total * force->mvv2e;
+}
+
+double FixPressQuasistatic::compute_scalar()
+{
+  return report.equilibrium() ? 1.0 : 0.0;
+}
+
+double FixPressQuasistatic::compute_vector(int n)
+{
+  const double pressure_now = mean_target();
+  switch (n) {
+    case 0:
+    case 1:
+    case 2:
+      return stress[n];
+    case 3:
+    case 4:
+    case 5:
+      return strain_rate[n - 3];
+    case 6: {
+      const double fastest = std::max({std::fabs(strain_rate[0]), std::fabs(strain_rate[1]), std::fabs(strain_rate[2])});
+      return isopack::inertia_number(fastest, pressure_now / force->nktv2p, mean_diameter, mean_mass / force->ftm2v);
+    }
+    case 7:
+      return report.force_ratio;
+    case 8:
+      return report.moment_ratio;
+    case 9:
+      return report.stress_error;
+    case 10:
+      return report.energy_ratio;
+    case 11:
+      return solid_fraction;
+    case 12:
+      return static_cast<double>(spin_releases);
+    case 13:
+      return coordination;
+    case 14:
+      return rotational_energy_ratio;
+    case 15:
+      return static_cast<double>(network_losses);
+    default:
+      return 0.0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   restart: the cell's state. The stress and stiffness are measured again at set-up from the
+   restored configuration, which gives the same values as at the end of the step written.
+------------------------------------------------------------------------- */
+
+void FixPressQuasistatic::write_restart(FILE *fp)
+{
+  const double state[RESTART_SIZE] = {strain_rate[0], strain_rate[1], strain_rate[2],
+                                      box_rate[0], box_rate[1], box_rate[2],
+                                      static_cast<double>(spin_releases), network.carrying ? 1.0 : 0.0,
+                                      static_cast<double>(network_losses),
+                                      control_stress[0], control_stress[1], control_stress[2],
+                                      control_stiffness[0], control_stiffness[1], control_stiffness[2],
+                                      static_cast<double>(control_step), static_cast<double>(RESTART_SIZE)};
+  if (comm->me == 0) {
+    const int size = sizeof(state);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(state, sizeof(double), RESTART_SIZE, fp);
+  }
+}
+
+void FixPressQuasistatic::restart(char *buf)
+{
+  const auto *state = reinterpret_cast<const double *>(buf);
+  if (state[RESTART_SIZE - 1] != RESTART_SIZE)
+    error->all(FLERR, "fix press/quasistatic: restart data of an unknown layout");
+  for (int k = 0; k < 3; k++) {
+    strain_rate[k] = state[k];
+    box_rate[k] = state[3 + k];
+  }
+  spin_releases = static_cast<bigint>(state[6]);
+  network.carrying = state[7] != 0.0;
+  network_losses = static_cast<bigint>(state[8]);
+  for (int k = 0; k < 3; k++) {
+    control_stress[k] = state[9 + k];
+    control_stiffness[k] = state[12 + k];
+  }
+  control_step = static_cast<bigint>(state[15]);
+}

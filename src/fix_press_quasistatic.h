@@ -1,0 +1,103 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   IsoPack: fix press/quasistatic (doc/fix_press_quasistatic.md)
+   A stress-controlled periodic cell with the equilibrium test of Agnolin & Roux (paper II, III A).
+   The cell law is in cell_controller.h, the test in equilibrium_test.h; this class is the LAMMPS
+   bookkeeping: stresses, remapping, reductions over ranks, restart, output.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(press/quasistatic,FixPressQuasistatic);
+// clang-format on
+#else
+
+#ifndef ISOPACK_FIX_PRESS_QUASISTATIC_H
+#define ISOPACK_FIX_PRESS_QUASISTATIC_H
+
+#include "fix.h"
+
+#include "cell_controller.h"
+#include "equilibrium_test.h"
+
+#include <string>
+
+namespace LAMMPS_NS {
+
+class FixPressQuasistatic : public Fix {
+ public:
+  FixPressQuasistatic(class LAMMPS *, int, char **);
+  ~FixPressQuasistatic() override;
+  int setmask() override;
+  void init() override;
+  void init_list(int, class NeighList *) override;
+  void setup(int) override;
+  void post_integrate() override;
+  void end_of_step() override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+
+  static constexpr int VECTOR_SIZE = 16;
+  static constexpr int RESTART_SIZE = 17;
+
+ private:
+  // A prescribed value: a constant or an equal-style variable (v_name).
+  struct Setting {
+    double value = 0.0;
+    std::string variable;
+    int index = -1;
+  };
+  Setting targets[3];    // Sigma_alpha
+  Setting imax;          // I_max
+  isopack::CellParameters cell;
+  isopack::EquilibriumTolerances tolerances;
+  bool release_spin;     // rattler spin treatment (equilibrium_test.h)
+
+  std::string id_press;
+  class Compute *pressure;
+  class NeighList *list;
+
+  // group constants, set in setup()
+  double mean_diameter, mean_mass;
+  bigint grain_count;
+
+  // state at the last measurement (end of a step, or setup)
+  double target_now[3];
+  double stress[3], contact_stress[3];
+  double stiffness[3];
+  double strain_rate[3];
+  // what the next cell step uses: the stress and stiffness at the end of step control_step
+  double control_stress[3], control_stiffness[3];
+  bigint control_step;
+  double box_rate[3];    // dL/dt of the last step, published as domain->h_rate
+  double coordination;
+  double solid_fraction;
+  double rotational_energy_ratio;
+  isopack::EquilibriumReport report;
+  isopack::NetworkWatch network;
+  bigint spin_releases;
+  bigint network_losses;
+
+  void parse_setting(Setting &setting, const char *arg, const char *keyword);
+  void bind_variable(Setting &setting, const char *keyword);
+  double current(const Setting &setting, const char *keyword, bool positive);
+  void update_targets();
+  double mean_target() const;
+
+  void measure();
+  void keep_for_control();
+  void measure_stress();
+  void measure_stiffness();
+  isopack::PackingMeasurement measure_grains(double &energy_without_free_spin, double &rotational_energy);
+  double release_free_spin();
+  void measure_solid_fraction();
+  void remap_cell(const double new_length[3]);
+  void publish_box_rate();
+  void check_box_fixes();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,616 @@
+// fix press/quasistatic inside LAMMPS: Hertz crystals end at their analytic spacings, the rate cap
+// holds at every step, each equilibrium criterion decides alone, rattler spin, disordered packings
+// at 10 kPa, split run = continuous run, restart continuity, 1 rank = 2 ranks, and bad input.
+#include "lammps_session.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using isopack_test::LammpsSession;
+
+namespace {
+
+// glass (physics.md section 4)
+constexpr double YOUNGS = 70e9, POISSON = 0.3, DIAMETER = 1e-3, DENSITY = 2500.0;
+const double PLANE_MODULUS = YOUNGS / (1.0 - POISSON * POISSON);
+const double MASS = DENSITY * M_PI * DIAMETER * DIAMETER * DIAMETER / 6.0;
+
+// vector indices, 1-based (doc/fix_press_quasistatic.md)
+enum {
+  SIGMA1 = 1, SIGMA2, SIGMA3, RATE1, RATE2, RATE3, INERTIA, FORCE, MOMENT, STRESS_ERROR, ENERGY, PHI,
+  SPIN_RELEASES, COORDINATION, ROTATIONAL_ENERGY, NETWORK_LOSSES
+};
+
+std::string num(double x)
+{
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", x);
+  return text;
+}
+
+// Hertz force of two equal beads (eq. 1): N = (E~ sqrt(a) / 3) h^{3/2}, and its inverse.
+double hertz(double overlap)
+{
+  return PLANE_MODULUS * std::sqrt(DIAMETER) / 3.0 * std::pow(overlap, 1.5);
+}
+double hertz_overlap(double force)
+{
+  return std::pow(3.0 * force / (PLANE_MODULUS * std::sqrt(DIAMETER)), 2.0 / 3.0);
+}
+
+// Simple cubic crystal: sigma_alpha = N(a - s_alpha) / (s_beta s_gamma); solved by fixed point.
+void simple_cubic_spacings(const double target[3], double spacing[3])
+{
+  for (int k = 0; k < 3; k++) spacing[k] = DIAMETER;
+  for (int iteration = 0; iteration < 100; iteration++)
+    for (int k = 0; k < 3; k++)
+      spacing[k] = DIAMETER - hertz_overlap(target[k] * spacing[(k + 1) % 3] * spacing[(k + 2) % 3]);
+}
+
+// FCC crystal: P = 2 sqrt(2) N(a - d) / d^2 with d the nearest-neighbour distance.
+double fcc_distance(double pressure)
+{
+  double d = DIAMETER;
+  for (int iteration = 0; iteration < 100; iteration++)
+    d = DIAMETER - hertz_overlap(pressure * d * d / (2.0 * std::sqrt(2.0)));
+  return d;
+}
+
+// contact duration ~ 1.2 kappa^-1/2 tau (physics.md section 2)
+double contact_time(double pressure)
+{
+  const double kappa = std::pow(PLANE_MODULUS / pressure, 2.0 / 3.0);
+  return 1.2 * std::sqrt(MASS / (DIAMETER * pressure)) / std::sqrt(kappa);
+}
+
+std::string header(const std::string &newton = "on")
+{
+  return "units si\natom_style sphere\nboundary p p p\ncomm_modify vel yes\nnewton " + newton + "\n";
+}
+
+std::string material(double mu, double zeta = 0.7)
+{
+  return "pair_style gran/hertz/mindlin\npair_coeff * * " + num(YOUNGS) + " " + num(POISSON) + " " + num(mu) +
+      " " + num(zeta) + "\n";
+}
+
+std::string grains(double dt)
+{
+  return "timestep " + num(dt) + "\nneighbor " + num(0.1 * DIAMETER) + " bin\nfix nve all nve/sphere\n";
+}
+
+// Crystal of touching beads, cells^3 cubic cells; lattice "sc" or "fcc".
+void build_crystal(LammpsSession &s, const std::string &lattice, int cells, int types = 1)
+{
+  const double cell = lattice == "sc" ? DIAMETER : std::sqrt(2.0) * DIAMETER;
+  const std::string basis = lattice == "sc" ? " basis 0 0 0"
+                                            : " basis 0 0 0 basis 0.5 0.5 0 basis 0.5 0 0.5 basis 0 0.5 0.5";
+  s.commands(header() + "lattice custom " + num(cell) + " a1 1 0 0 a2 0 1 0 a3 0 0 1" + basis +
+             "\nregion box block 0 " + num(cells) + " 0 " + num(cells) + " 0 " + num(cells) +
+             "\ncreate_box " + std::to_string(types) + " box\ncreate_atoms 1 box\nset type 1 diameter " +
+             num(DIAMETER) + "\nset type 1 density " + num(DENSITY) + "\n");
+}
+
+// A run that stops at equilibrium (the fix's scalar) or after max_steps.
+void run_to_equilibrium(LammpsSession &s, long max_steps, const std::string &fix = "cell")
+{
+  s.command("variable equilibrium equal f_" + fix);
+  s.command("fix stop all halt 1 v_equilibrium == 1 error continue");
+  s.command("run " + std::to_string(max_steps));
+  s.command("unfix stop");
+}
+
+double entry(LammpsSession &s, int index, const std::string &fix = "cell")
+{
+  return s.equal("f_" + fix + "[" + std::to_string(index) + "]");
+}
+
+// A granular gas written as a data file by rank 0 (same atom IDs on every rank count): n beads at
+// solid fraction phi, random positions without overlap, random velocities and spins.
+void write_gas(const std::string &path, int n, double phi, unsigned seed)
+{
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank == 0) {
+    const double side = std::cbrt(n * M_PI / 6.0 * std::pow(DIAMETER, 3) / phi);
+    std::mt19937 gen(seed);
+    std::uniform_real_distribution<double> where(0.0, side), speed(-0.05, 0.05), spin(-50.0, 50.0);
+    std::vector<std::array<double, 3>> centres;
+    while (static_cast<int>(centres.size()) < n) {
+      const std::array<double, 3> c = {where(gen), where(gen), where(gen)};
+      bool free = true;
+      for (const auto &o : centres) {
+        double d2 = 0.0;
+        for (int k = 0; k < 3; k++) {
+          double d = c[k] - o[k];
+          d -= side * std::round(d / side);
+          d2 += d * d;
+        }
+        if (d2 < DIAMETER * DIAMETER * 1.0001) {
+          free = false;
+          break;
+        }
+      }
+      if (free) centres.push_back(c);
+    }
+    std::ofstream out(path);
+    out.precision(17);
+    out << "gas for fix press/quasistatic tests\n\n" << n << " atoms\n1 atom types\n\n";
+    for (const char *axis : {"x", "y", "z"}) out << "0 " << side << " " << axis << "lo " << axis << "hi\n";
+    out << "\nAtoms # sphere\n\n";
+    for (int i = 0; i < n; i++)
+      out << i + 1 << " 1 " << DIAMETER << " " << DENSITY << " " << centres[i][0] << " " << centres[i][1] << " "
+          << centres[i][2] << "\n";
+    out << "\nVelocities\n\n";
+    for (int i = 0; i < n; i++)
+      out << i + 1 << " " << speed(gen) << " " << speed(gen) << " " << speed(gen) << " " << spin(gen) << " "
+          << spin(gen) << " " << spin(gen) << "\n";
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+}
+
+// The gas, compressed with the fix towards 10 kPa; imax is large while the packing is loose.
+constexpr double GAS_PRESSURE = 1e4;
+void compress_gas(LammpsSession &s, const std::string &data, double mu, const std::string &newton = "on")
+{
+  s.commands(header(newton) + "read_data " + data + "\n" + material(mu) + grains(0.08 * contact_time(GAS_PRESSURE)) +
+             "variable imax equal ternary(f_cell[12]<0.55,2e-2,1e-3)\n"
+             "fix cell all press/quasistatic iso " + num(GAS_PRESSURE) + " imax v_imax\n"
+             "thermo 1000\nthermo_style custom step f_cell f_cell[1] f_cell[12]\n");
+}
+
+// Per-atom positions and spins by ID, and the box, for comparisons.
+struct Snapshot {
+  std::map<long, isopack_test::Vec3> x, v, omega;
+  double box[3];
+  double stress[3];
+};
+
+Snapshot snapshot(LammpsSession &s)
+{
+  Snapshot snap;
+  snap.x = s.gather_vec3("x");
+  snap.v = s.gather_vec3("v");
+  snap.omega = s.gather_vec3("omega");
+  snap.box[0] = s.equal("lx");
+  snap.box[1] = s.equal("ly");
+  snap.box[2] = s.equal("lz");
+  for (int k = 0; k < 3; k++) snap.stress[k] = entry(s, SIGMA1 + k);
+  return snap;
+}
+
+void expect_same(const Snapshot &a, const Snapshot &b, double position_tol, double relative_tol)
+{
+  EXPECT_LT(isopack_test::max_difference(a.x, b.x), position_tol);
+  const double speed = std::max(isopack_test::max_abs(a.v), 1e-30);
+  EXPECT_LT(isopack_test::max_difference(a.v, b.v), relative_tol * speed);
+  const double spin = std::max(isopack_test::max_abs(a.omega), 1e-30);
+  EXPECT_LT(isopack_test::max_difference(a.omega, b.omega), relative_tol * spin);
+  for (int k = 0; k < 3; k++) {
+    EXPECT_NEAR(a.box[k], b.box[k], position_tol) << "axis " << k;
+    EXPECT_NEAR(a.stress[k], b.stress[k], relative_tol * std::fabs(a.stress[k])) << "axis " << k;
+  }
+}
+
+}    // namespace
+
+// ---------------------------------------------------------------- analytic crystals
+
+TEST(PressQuasistatic, SimpleCubicCrystalEndsAtHertzSpacing)
+{
+  LammpsSession s;
+  build_crystal(s, "sc", 3);
+  const double pressure = 1e4;
+  s.commands(material(0.3) + grains(0.05 * contact_time(pressure)) + "fix cell all press/quasistatic iso " +
+             num(pressure));
+  run_to_equilibrium(s, 20000);
+  ASSERT_EQ(s.equal("f_cell"), 1.0);
+  const double target[3] = {pressure, pressure, pressure};
+  double spacing[3];
+  simple_cubic_spacings(target, spacing);
+  EXPECT_NEAR(s.equal("lx") / 3.0, spacing[0], 1e-6 * spacing[0]);
+  EXPECT_NEAR(s.equal("ly") / 3.0, spacing[1], 1e-6 * spacing[1]);
+  EXPECT_NEAR(s.equal("lz") / 3.0, spacing[2], 1e-6 * spacing[2]);
+  // the overlap itself, a far finer measure: 1e-4 in stress is 2/3 1e-4 in overlap
+  EXPECT_NEAR(DIAMETER - s.equal("lx") / 3.0, DIAMETER - spacing[0], 1e-4 * (DIAMETER - spacing[0]));
+  EXPECT_NEAR(entry(s, SIGMA1), pressure, 1e-4 * pressure);
+  EXPECT_NEAR(entry(s, COORDINATION), 6.0, 1e-12);
+  EXPECT_NEAR(entry(s, PHI), M_PI / 6.0 * std::pow(DIAMETER / spacing[0], 3), 1e-6);
+}
+
+TEST(PressQuasistatic, FccCrystalEndsAtHertzSpacing)
+{
+  LammpsSession s;
+  build_crystal(s, "fcc", 2);
+  const double pressure = 1e5;
+  s.commands(material(0.3) + grains(0.05 * contact_time(pressure)) + "fix cell all press/quasistatic iso " +
+             num(pressure));
+  run_to_equilibrium(s, 20000);
+  ASSERT_EQ(s.equal("f_cell"), 1.0);
+  const double distance = fcc_distance(pressure);
+  const double cell = std::sqrt(2.0) * distance;
+  for (const char *side : {"lx", "ly", "lz"}) EXPECT_NEAR(s.equal(side) / 2.0, cell, 1e-6 * cell) << side;
+  EXPECT_NEAR(entry(s, COORDINATION), 12.0, 1e-12);
+}
+
+TEST(PressQuasistatic, SimpleCubicCrystalUnderThreeStresses)
+{
+  LammpsSession s;
+  build_crystal(s, "sc", 3);
+  const double target[3] = {1e4, 2e4, 4e4};
+  s.commands(material(0.3) + grains(0.05 * contact_time(target[2])) + "variable sy equal " + num(target[1]) +
+             "\nfix cell all press/quasistatic x " + num(target[0]) + " y v_sy z " + num(target[2]));
+  run_to_equilibrium(s, 20000);
+  ASSERT_EQ(s.equal("f_cell"), 1.0);
+  double spacing[3];
+  simple_cubic_spacings(target, spacing);
+  const char *sides[3] = {"lx", "ly", "lz"};
+  for (int k = 0; k < 3; k++) {
+    EXPECT_NEAR(s.equal(sides[k]) / 3.0, spacing[k], 1e-6 * spacing[k]) << sides[k];
+    EXPECT_NEAR(DIAMETER - s.equal(sides[k]) / 3.0, DIAMETER - spacing[k], 1e-3 * (DIAMETER - spacing[k]));
+    EXPECT_NEAR(entry(s, SIGMA1 + k), target[k], 1e-4 * target[k]);
+  }
+  // the three overlaps are distinct: each axis got its own stress
+  EXPECT_GT(spacing[0] - spacing[1], 1e-3 * (DIAMETER - spacing[0]));
+  EXPECT_GT(spacing[1] - spacing[2], 1e-3 * (DIAMETER - spacing[1]));
+}
+
+// ---------------------------------------------------------------- rate cap
+
+TEST(PressQuasistatic, RateCapHoldsAtEveryStepWhenTargetChangesTenfold)
+{
+  LammpsSession s;
+  build_crystal(s, "sc", 3);
+  const double imax = 1e-3;
+  s.commands(material(0.3) + grains(0.05 * contact_time(1e5)) + "variable P equal 1e4\n"
+             "fix cell all press/quasistatic iso v_P imax " + num(imax));
+  run_to_equilibrium(s, 20000);
+  ASSERT_EQ(s.equal("f_cell"), 1.0);
+
+  const std::string record = isopack_test::temp_path("rates.txt");
+  s.command("fix record all ave/time 1 1 1 f_cell[4] f_cell[5] f_cell[6] f_cell[7] v_P file " + record +
+            " format \" %.17g\"");
+  for (double pressure : {1e5, 1e4}) {
+    s.command("variable P equal " + num(pressure));
+    run_to_equilibrium(s, 40000);
+    ASSERT_EQ(s.equal("f_cell"), 1.0) << "P = " << pressure;
+    double spacing[3];
+    const double target[3] = {pressure, pressure, pressure};
+    simple_cubic_spacings(target, spacing);
+    EXPECT_NEAR(s.equal("lx") / 3.0, spacing[0], 1e-6 * spacing[0]);
+  }
+  s.command("unfix record");
+
+  std::ifstream in(record);
+  std::string line;
+  int rows = 0, capped = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    long step;
+    double rate[3], inertia, pressure;
+    fields >> step >> rate[0] >> rate[1] >> rate[2] >> inertia >> pressure;
+    const double cap = imax * std::sqrt(pressure * DIAMETER / MASS);
+    for (double r : rate) EXPECT_LE(std::fabs(r), cap * (1.0 + 1e-12)) << "step " << step;
+    EXPECT_LE(inertia, imax * (1.0 + 1e-12)) << "step " << step;
+    if (inertia > imax * (1.0 - 1e-9)) capped++;
+    rows++;
+  }
+  EXPECT_GT(rows, 100);
+  EXPECT_GT(capped, 10) << "the cap never acted: the test would not test it";
+}
+
+// ---------------------------------------------------------------- the four criteria
+
+TEST(PressQuasistatic, EachCriterionAloneKeepsScalarAtZero)
+{
+  LammpsSession s;
+  build_crystal(s, "sc", 3);
+  const double pressure = 1e4;
+  // frictionless, so that an external torque on one grain stays on that grain
+  s.commands(material(0.0) + grains(0.05 * contact_time(pressure)) + "variable P equal " + num(pressure) +
+             "\nfix settle all press/quasistatic iso v_P tolerance stress 1e-8 force 1e-8\n");
+  run_to_equilibrium(s, 20000, "settle");
+  ASSERT_EQ(s.equal("f_settle"), 1.0);
+  s.commands("unfix settle\ngroup one id 14\nthermo_style custom step\n");
+
+  // the fix whose scalar is checked, with default tolerances; a run 0 measures without moving
+  auto check = [&](const std::string &perturb, const std::string &undo, int failing) {
+    s.commands(perturb);
+    s.command("fix cell all press/quasistatic iso v_P");
+    s.command("run 0 post no");
+    EXPECT_EQ(s.equal("f_cell"), 0.0) << perturb;
+    const double ratios[4] = {entry(s, FORCE), entry(s, MOMENT), entry(s, STRESS_ERROR), entry(s, ENERGY)};
+    const double limits[4] = {1e-4, 1e-4, 1e-4, 1e-7};
+    for (int c = 0; c < 4; c++) {
+      if (c == failing) EXPECT_GT(ratios[c], limits[c]) << perturb << ": criterion " << c;
+      else EXPECT_LT(ratios[c], 0.1 * limits[c]) << perturb << ": criterion " << c;
+    }
+    s.command("unfix cell");
+    s.commands(undo);
+    s.command("fix cell all press/quasistatic iso v_P");
+    s.command("run 0 post no");
+    EXPECT_EQ(s.equal("f_cell"), 1.0) << "after undoing " << perturb;
+    s.command("unfix cell");
+  };
+  // a kicked grain: moved by 1e-10 m, about 2e-3 of its overlaps
+  check("displace_atoms one move 1e-10 0 0 units box", "displace_atoms one move -1e-10 0 0 units box", 0);
+  // a torque on one grain alone (Langevin drag on a slow spin, at zero temperature)
+  check("set atom 14 omega 0 0 1\nfix spin one langevin 0.0 0.0 1e-6 4321 omega yes",
+        "unfix spin\nset atom 14 omega 0 0 0", 1);
+  // a stress off target by 3e-4
+  check("variable P equal " + num(pressure * (1 + 3e-4)), "variable P equal " + num(pressure), 2);
+  // kinetic energy: the whole crystal translates (no relative motion, so no contact force)
+  check("velocity all set 3e-3 0 0 units box", "velocity all set 0 0 0 units box", 3);
+}
+
+TEST(PressQuasistatic, RattlerSpinIsReleasedOnlyWhenItIsTheLastObstacle)
+{
+  for (const std::string treatment : {"keep", "release"}) {
+    LammpsSession s;
+    build_crystal(s, "sc", 3, 2);
+    // a small spinning bead in the central cubic hole (radius 0.366 a) has no contact
+    s.commands("create_atoms 2 single 1.5e-3 1.5e-3 1.5e-3 units box\n"
+               "set type 2 diameter 5e-4\nset type 2 density 2500\nset type 2 omega 0 0 1000\n");
+    const double pressure = 1e4;
+    s.commands(material(0.3) + grains(0.05 * contact_time(pressure)) + "fix cell all press/quasistatic iso " +
+               num(pressure) + " rattlers " + treatment);
+    run_to_equilibrium(s, 4000);
+    const auto omega = s.gather_vec3("omega");
+    if (treatment == "keep") {
+      EXPECT_EQ(s.equal("f_cell"), 0.0);
+      EXPECT_GT(entry(s, ENERGY), 1e-7);
+      EXPECT_NEAR(entry(s, ROTATIONAL_ENERGY), entry(s, ENERGY), 1e-3 * entry(s, ENERGY));
+      EXPECT_LT(entry(s, FORCE), 1e-4);
+      EXPECT_LT(entry(s, STRESS_ERROR), 1e-4);
+      EXPECT_EQ(omega.at(28)[2], 1000.0);
+      EXPECT_EQ(entry(s, SPIN_RELEASES), 0.0);
+    } else {
+      EXPECT_EQ(s.equal("f_cell"), 1.0);
+      EXPECT_EQ(entry(s, SPIN_RELEASES), 1.0);
+      EXPECT_EQ(omega.at(28)[2], 0.0);
+      EXPECT_LT(entry(s, ENERGY), 1e-7);
+    }
+  }
+}
+
+// ---------------------------------------------------------------- disordered packings
+
+TEST(PressQuasistatic, DisorderedPackingsReachEquilibriumAtTenKilopascals)
+{
+  const std::string data = isopack_test::temp_path("gas.data");
+  write_gas(data, 250, 0.3, 2024);
+  // expected ranges (physics.md section 4): frictionless near random close packing (A: 0.637),
+  // mu = 0.3 by direct compression loose (D: 0.592 at 1 kPa; 0.576 measured with LAMMPS's styles)
+  struct Case {
+    double mu, phi_low, phi_high;
+  };
+  for (const Case c : {Case{0.3, 0.56, 0.61}, Case{0.0, 0.625, 0.645}}) {
+    LammpsSession s;
+    compress_gas(s, data, c.mu);
+    run_to_equilibrium(s, 600000);
+    ASSERT_EQ(s.equal("f_cell"), 1.0) << "mu = " << c.mu;
+    EXPECT_GT(entry(s, PHI), c.phi_low) << "mu = " << c.mu;
+    EXPECT_LT(entry(s, PHI), c.phi_high) << "mu = " << c.mu;
+    for (int k = 0; k < 3; k++) EXPECT_NEAR(entry(s, SIGMA1 + k), GAS_PRESSURE, 1e-4 * GAS_PRESSURE);
+    EXPECT_EQ(entry(s, NETWORK_LOSSES), 0.0);
+  }
+}
+
+TEST(PressQuasistatic, DecompressionOfAnAgitatedPackingWarnsThatTheNetworkBroke)
+{
+  LammpsSession s;
+  build_crystal(s, "fcc", 2);
+  s.commands(material(0.3) + grains(0.05 * contact_time(1e5)) + "variable P equal 1e5\nvariable I equal 1e-3\n"
+             "fix cell all press/quasistatic iso v_P imax v_I\n");
+  run_to_equilibrium(s, 20000);
+  ASSERT_EQ(s.equal("f_cell"), 1.0);
+  // a quasistatic decompression keeps the network
+  s.command("variable P equal 1e4");
+  run_to_equilibrium(s, 40000);
+  ASSERT_EQ(s.equal("f_cell"), 1.0);
+  EXPECT_EQ(entry(s, NETWORK_LOSSES), 0.0);
+  EXPECT_NEAR(entry(s, COORDINATION), 12.0, 1e-12);
+  // grains moving at ~1 m/s carry a kinetic pressure of ~1 kPa: released to 10 Pa the cell
+  // extends until the packing is a gas
+  s.commands("velocity all create 3e16 4928 mom yes rot no dist gaussian\n"
+             "variable P equal 10\nvariable I equal 0.5\nrun 3000");
+  EXPECT_LT(entry(s, COORDINATION), 1.0);
+  EXPECT_EQ(entry(s, NETWORK_LOSSES), 1.0);
+}
+
+// ---------------------------------------------------------------- continuity and MPI
+
+namespace {
+
+// A dense frictional packing at 10 kPa (120 beads), assembled once per process from a gas and kept
+// as a data file, so that every comparison starts from the same atoms with the same IDs.
+std::string dense_packing()
+{
+  static std::string path;
+  if (!path.empty()) return path;
+  const std::string gas = isopack_test::temp_path("dense-gas.data");
+  write_gas(gas, 120, 0.3, 77);
+  LammpsSession s;
+  compress_gas(s, gas, 0.3);
+  run_to_equilibrium(s, 400000);
+  const std::string dense = isopack_test::temp_path("dense.data");
+  s.command("write_data " + dense);
+  path = dense;
+  return path;
+}
+
+// The dense packing driven to sqrt(10) times its pressure: a transient in which the cell moves.
+// zeta = 0 makes every force a function of positions and history alone, so that the set-up force
+// evaluation of a second run reproduces the last force evaluation of the first (see below).
+constexpr double DRIVEN_PRESSURE = 3.1622776601683795e4;
+std::string driven_cell()
+{
+  return "fix cell all press/quasistatic iso " + num(DRIVEN_PRESSURE) + "\n";
+}
+// (dense_packing() must have run before the session was opened: one live instance holds the styles)
+void start_driven(LammpsSession &s, double zeta, const std::string &newton = "on")
+{
+  s.commands(header(newton) + "read_data " + dense_packing() + "\n" + material(0.3, zeta) +
+             grains(0.05 * contact_time(DRIVEN_PRESSURE)) + driven_cell());
+}
+
+}    // namespace
+
+// At the start of each run LAMMPS evaluates forces again, with full-step velocities where the
+// continuous run used half-step ones: viscous forces differ there, by any fix. Without viscosity
+// the forces are the same, and the fix keeps the stress it measured at the end of the last step
+// for its next cell step, so the split run follows the continuous one to round-off.
+constexpr double CONTINUITY_POSITION_TOL = 1e-13 * DIAMETER, CONTINUITY_RELATIVE_TOL = 1e-9;
+
+TEST(PressQuasistatic, SplitRunEqualsContinuousRun)
+{
+  dense_packing();
+  Snapshot continuous, split;
+  {
+    LammpsSession s;
+    start_driven(s, 0.0);
+    s.command("run 1000");
+    continuous = snapshot(s);
+    EXPECT_GT(std::fabs(entry(s, RATE1)), 0.0);
+  }
+  {
+    LammpsSession s;
+    start_driven(s, 0.0);
+    s.command("run 400");
+    s.command("run 600");
+    split = snapshot(s);
+  }
+  std::printf("split: dx %g dv %g (max |v| %g) dbox %g dstress %g\n",
+              isopack_test::max_difference(continuous.x, split.x),
+              isopack_test::max_difference(continuous.v, split.v), isopack_test::max_abs(continuous.v),
+              continuous.box[0] - split.box[0], continuous.stress[0] - split.stress[0]);
+  expect_same(continuous, split, CONTINUITY_POSITION_TOL, CONTINUITY_RELATIVE_TOL);
+}
+
+TEST(PressQuasistatic, RestartedRunContinuesTheCell)
+{
+  dense_packing();
+  const std::string restart = isopack_test::temp_path("cell.restart");
+  Snapshot continuous, restarted;
+  double rates[3];
+  {
+    LammpsSession s;
+    start_driven(s, 0.0);
+    s.command("run 400");
+    s.command("write_restart " + restart + " noinit");
+    for (int k = 0; k < 3; k++) rates[k] = entry(s, RATE1 + k);
+    s.command("run 600");
+    continuous = snapshot(s);
+  }
+  {
+    LammpsSession s;
+    s.command("read_restart " + restart);
+    s.commands(grains(0.05 * contact_time(DRIVEN_PRESSURE)) + driven_cell());
+    s.command("run 0 post no");
+    for (int k = 0; k < 3; k++) EXPECT_EQ(entry(s, RATE1 + k), rates[k]) << "rate " << k << " restored";
+    s.command("run 600");
+    restarted = snapshot(s);
+  }
+  std::printf("restart: dx %g dv %g dbox %g\n", isopack_test::max_difference(continuous.x, restarted.x),
+              isopack_test::max_difference(continuous.v, restarted.v), continuous.box[0] - restarted.box[0]);
+  expect_same(continuous, restarted, CONTINUITY_POSITION_TOL, CONTINUITY_RELATIVE_TOL);
+}
+
+TEST(PressQuasistatic, OneRankEqualsTwoRanks)
+{
+  int nprocs = 1, rank = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (nprocs != 2) GTEST_SKIP() << "needs 2 ranks";
+  dense_packing();
+  Snapshot both;
+  {
+    LammpsSession s;
+    start_driven(s, 0.7);
+    s.command("run 1000");
+    both = snapshot(s);
+  }
+  // one LAMMPS instance at a time holds the plugin's styles: the 1-rank run comes second
+  MPI_Comm single;
+  MPI_Comm_split(MPI_COMM_WORLD, rank == 0 ? 0 : MPI_UNDEFINED, 0, &single);
+  if (rank == 0) {
+    LammpsSession s(single);
+    start_driven(s, 0.7);
+    s.command("run 1000");
+    const Snapshot one = snapshot(s);
+    std::printf("ranks: dx %g dv %g dbox %g\n", isopack_test::max_difference(one.x, both.x),
+                isopack_test::max_difference(one.v, both.v), one.box[0] - both.box[0]);
+    expect_same(both, one, CONTINUITY_POSITION_TOL, CONTINUITY_RELATIVE_TOL);
+    MPI_Comm_free(&single);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+}
+
+TEST(PressQuasistatic, NewtonOffEqualsNewtonOn)
+{
+  dense_packing();
+  Snapshot on, off;
+  {
+    LammpsSession s;
+    start_driven(s, 0.7, "on");
+    s.command("run 1000");
+    on = snapshot(s);
+  }
+  {
+    LammpsSession s;
+    start_driven(s, 0.7, "off");
+    s.command("run 1000");
+    off = snapshot(s);
+  }
+  expect_same(on, off, CONTINUITY_POSITION_TOL, CONTINUITY_RELATIVE_TOL);
+}
+
+// ---------------------------------------------------------------- bad input
+
+TEST(PressQuasistatic, BadInputIsAClearError)
+{
+  auto message = [](const std::string &setup, const std::string &line) {
+    LammpsSession s;
+    s.commands(setup);
+    return s.error_of(line);
+  };
+  const std::string box = "region box block 0 3e-3 0 3e-3 0 3e-3\ncreate_box 1 box\n"
+                          "create_atoms 1 single 1e-3 1e-3 1e-3 units box\nset type 1 diameter 1e-3\n";
+  const std::string ok = header() + box + material(0.3) + grains(1e-7);
+  const std::string fix = "fix cell all press/quasistatic ";
+
+  EXPECT_NE(message(ok, fix + "iso 0").find("iso expects a number > 0"), std::string::npos);
+  EXPECT_NE(message(ok, fix + "iso -5").find("got -5"), std::string::npos);
+  EXPECT_NE(message(ok, fix + "x 1e4 y 1e4").find("no target stress along z"), std::string::npos);
+  EXPECT_NE(message(ok, fix + "iso 1e4 imax 0").find("imax expects a number > 0"), std::string::npos);
+  EXPECT_NE(message(ok, fix + "iso 1e4 damping 3").find("unknown keyword 'damping'"), std::string::npos);
+  EXPECT_NE(message(ok, fix + "iso 1e4 tolerance speed 3").find("tolerance expects"), std::string::npos);
+  EXPECT_NE(message(ok, fix + "iso 1e4 rattlers freeze").find("'release' or 'keep'"), std::string::npos);
+  EXPECT_NE(message(ok, fix + "iso").find("needs 1 value"), std::string::npos);
+
+  const std::string walls = "units si\natom_style sphere\nboundary p p f\ncomm_modify vel yes\n" + box;
+  EXPECT_NE(message(walls, fix + "iso 1e4").find("periodic in x, y and z"), std::string::npos);
+  const std::string tilted = header() + "region box prism 0 3e-3 0 3e-3 0 3e-3 1e-4 0 0\ncreate_box 1 box\n";
+  EXPECT_NE(message(tilted, fix + "iso 1e4").find("not a triclinic"), std::string::npos);
+
+  EXPECT_NE(message(ok + fix + "iso 1e4\nfix squeeze all deform 1 x scale 0.99\n", "run 1")
+                .find("multiple fixes change box"),
+            std::string::npos);
+  const std::string no_pair = header() + box + "timestep 1e-7\nfix nve all nve/sphere\n";
+  EXPECT_NE(message(no_pair + fix + "iso 1e4\n", "run 1").find("needs a pair style"), std::string::npos);
+  EXPECT_NE(message(ok + "variable P equal -1\n" + fix + "iso v_P\n", "run 1")
+                .find("from variable 'P' is -1; it must be > 0"),
+            std::string::npos);
+  EXPECT_NE(message(ok + fix + "iso v_nothing\n", "run 1").find("variable 'nothing' given for x does not exist"),
+            std::string::npos);
+}

@@ -1,0 +1,367 @@
+// pair gran/hertz/mindlin inside LAMMPS: the law step by step, conservation, LAMMPS's own
+// granular styles as independent references, newton, ranks, split runs, restarts and errors.
+#include "lammps_session.h"
+#include "packing_data.h"
+
+#include "contact_law.h"
+#include "force.h"
+#include "neighbor.h"
+
+#include <cmath>
+#include <functional>
+#include <gtest/gtest.h>
+
+using namespace isopack_test;
+
+namespace {
+
+const char GLASS_COEFF[] = "pair_coeff * * 70e9 0.3 ";    // + mu zeta
+
+std::string number(double value)
+{
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+std::string pair_commands(double mu, double zeta, const std::string &style_options = "")
+{
+  return "pair_style gran/hertz/mindlin " + style_options + "\n" + GLASS_COEFF + number(mu) + " " +
+      number(zeta) + "\n";
+}
+
+double relative_difference(const std::map<long, Vec3> &a, const std::map<long, Vec3> &b)
+{
+  return max_difference(a, b) / std::max(max_abs(a), 1e-300);
+}
+
+// Runs fn on a LAMMPS instance that lives on rank 0 alone (other ranks wait), broadcasting the result.
+std::map<long, Vec3> on_rank_zero(const std::function<std::map<long, Vec3>(LammpsSession &)> &fn)
+{
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm solo;
+  MPI_Comm_split(MPI_COMM_WORLD, rank == 0 ? 0 : MPI_UNDEFINED, 0, &solo);
+  std::vector<double> flat;
+  if (rank == 0) {
+    try {    // a failure must not leave the other ranks waiting in MPI_Bcast
+      LammpsSession session(solo);
+      for (const auto &[tag, value] : fn(session))
+        flat.insert(flat.end(), {double(tag), value[0], value[1], value[2]});
+    } catch (std::exception &e) {
+      ADD_FAILURE() << "single-rank run failed: " << e.what();
+      flat.clear();
+    }
+    MPI_Comm_free(&solo);
+  }
+  int count = static_cast<int>(flat.size());
+  MPI_Bcast(&count, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  flat.resize(count);
+  MPI_Bcast(flat.data(), count, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  std::map<long, Vec3> result;
+  for (int n = 0; n + 3 < count; n += 4) result[long(flat[n])] = {flat[n + 1], flat[n + 2], flat[n + 3]};
+  return result;
+}
+
+class PairGranHertzMindlin : public ::testing::Test {
+ protected:
+  void SetUp() override
+  {
+    data = temp_path("packing.data");
+    write_packing_data(data, PackingSpec{});
+  }
+  std::string data;
+};
+
+}    // namespace
+
+TEST(PairGranHertzMindlinTwoBeads, PrescribedMotionReproducesTheLawStepByStep)
+{
+  LammpsSession session;
+  // bead 2 sits below-left of bead 1 with an oblique normal, both spin, bead 1 slides across.
+  session.commands(R"(
+units si
+atom_style sphere
+atom_modify map array
+boundary p p p
+comm_modify vel yes
+region box block 0 0.004 0 0.004 0 0.004
+create_box 1 box
+create_atoms 1 single 0.002 0.002 0.002
+create_atoms 1 single 0.0014431934 0.0016287956 0.0012575912
+set type 1 diameter 1e-3
+set type 1 density 2500
+set atom 1 vx 0.003 vy -0.002 vz 0.001 omega 300 -100 50
+set atom 2 vx 0 vy 0 vz 0 omega -200 150 400
+pair_style gran/hertz/mindlin
+pair_coeff * * 70e9 0.3 0.3 0.2
+neighbor 1e-4 bin
+timestep 1e-7
+fix move all nve/noforce
+)");
+  const double mass = 2500.0 * M_PI * 1e-9 / 6.0;
+  const auto coeff = isopack::ContactCoefficients{isopack::effective_modulus(70e9, 0.3, 70e9, 0.3),
+                                                  isopack::effective_shear_modulus(70e9, 0.3, 70e9, 0.3), 0.3, 0.2};
+  const isopack::Grain grain_1{{0.003, -0.002, 0.001}, {300, -100, 50}, 0.5e-3, mass};
+  const isopack::Grain grain_2{{0, 0, 0}, {-200, 150, 400}, 0.5e-3, mass};
+  isopack::TangentialHistory history{};
+  int compared = 0, sliding_steps = 0;
+  for (int step = 0; step < 60; ++step) {
+    session.command("run 1");
+    const auto x = session.gather_vec3("x");
+    const auto f = session.gather_vec3("f");
+    const auto torque = session.gather_vec3("torque");
+    const isopack::Vec delta = {x.at(1)[0] - x.at(2)[0], x.at(1)[1] - x.at(2)[1], x.at(1)[2] - x.at(2)[2]};
+    const double distance = isopack::norm(delta);
+    if (distance >= 1e-3) {
+      EXPECT_EQ(max_abs(f), 0.0);
+      history = {};
+      continue;
+    }
+    const auto state = isopack::contact_state(delta, distance, grain_1, grain_2, {0, 0, 0});
+    const auto force = isopack::evaluate_contact(coeff, {}, state, 1e-7, history, true);
+    const auto loads = isopack::grain_loads(state, force);
+    const double scale = isopack::norm(loads.force_on_i);
+    EXPECT_NEAR(f.at(1)[0], loads.force_on_i.x, 1e-10 * scale) << "step " << step;
+    EXPECT_NEAR(f.at(1)[1], loads.force_on_i.y, 1e-10 * scale) << "step " << step;
+    EXPECT_NEAR(f.at(1)[2], loads.force_on_i.z, 1e-10 * scale) << "step " << step;
+    EXPECT_NEAR(f.at(2)[0], -loads.force_on_i.x, 1e-10 * scale);
+    EXPECT_NEAR(torque.at(1)[0], loads.torque_on_i.x, 1e-10 * scale * 1e-3);
+    EXPECT_NEAR(torque.at(1)[2], loads.torque_on_i.z, 1e-10 * scale * 1e-3);
+    EXPECT_NEAR(torque.at(2)[1], loads.torque_on_j.y, 1e-10 * scale * 1e-3);
+    ++compared;
+    sliding_steps += force.sliding ? 1 : 0;
+  }
+  EXPECT_GT(compared, 30) << "the beads must stay in contact for most of the run";
+  EXPECT_GT(sliding_steps, 0) << "the motion is chosen to reach the Coulomb limit";
+  EXPECT_LT(sliding_steps, compared);
+}
+
+TEST(PairGranHertzMindlinTwoBeads, PressureAndEnergyOfAStaticPair)
+{
+  LammpsSession session;
+  session.commands(R"(
+units si
+atom_style sphere
+boundary p p p
+comm_modify vel yes
+region box block 0 0.004 0 0.004 0 0.004
+create_box 1 box
+create_atoms 1 single 0.002 0.002 0.002
+create_atoms 1 single 0.003 0.002 0.002
+set type 1 diameter 1.00001e-3
+set type 1 density 2500
+pair_style gran/hertz/mindlin
+pair_coeff * * 70e9 0.3 0.3 0.5
+run 0
+)");
+  const double overlap = 1e-8, distance = 1e-3;
+  const double normal_force = isopack::hertz_force(isopack::effective_modulus(70e9, 0.3, 70e9, 0.3),
+                                                   1.00001e-3 / 4, overlap);
+  const double volume = 0.004 * 0.004 * 0.004;
+  // eq. (5): sigma_xx = F r / volume (one contact), compression positive
+  EXPECT_NEAR(session.equal("pxx"), normal_force * distance / volume, 1e-6 * normal_force * distance / volume);
+  EXPECT_NEAR(session.equal("pyy"), 0.0, 1e-9 * normal_force * distance / volume);
+  EXPECT_NEAR(session.equal("pe"), 0.4 * normal_force * overlap, 1e-6 * 0.4 * normal_force * overlap);
+}
+
+TEST_F(PairGranHertzMindlin, FrictionlessElasticPackingConservesEnergyToSecondOrder)
+{
+  auto energy_drift = [&](double dt, int steps) {
+    LammpsSession session;
+    session.commands(packing_setup(data) + pair_commands(0.0, 0.0));
+    session.commands("timestep " + number(dt) + "\n"
+                     "compute rotation all erotate/sphere\n"
+                     "fix integrate all nve/sphere\n"
+                     "thermo_modify norm no\n"
+                     "run 0\n");
+    const double initial = session.equal("ke+c_rotation+pe");
+    double worst = 0.0;
+    for (int chunk = 0; chunk < 10; ++chunk) {
+      session.command("run " + std::to_string(steps / 10));
+      worst = std::max(worst, std::fabs(session.equal("ke+c_rotation+pe") - initial) / initial);
+    }
+    return worst;
+  };
+  const double coarse = energy_drift(4e-8, 400), fine = energy_drift(2e-8, 800);
+  EXPECT_LT(coarse, 1e-3);
+  EXPECT_GT(coarse / fine, 3.0) << "coarse " << coarse << " fine " << fine;
+  EXPECT_LT(coarse / fine, 5.0) << "coarse " << coarse << " fine " << fine;
+}
+
+TEST_F(PairGranHertzMindlin, FrictionAndDampingOnlyDissipate)
+{
+  LammpsSession session;
+  session.commands(packing_setup(data) + pair_commands(0.3, 0.3));
+  session.commands("compute rotation all erotate/sphere\n"
+                   "fix integrate all nve/sphere\n"
+                   "thermo_modify norm no\n"
+                   "run 0\n");
+  const double initial = session.equal("ke+c_rotation+pe");
+  const double kinetic = session.equal("ke+c_rotation");
+  double previous = initial;
+  for (int chunk = 0; chunk < 20; ++chunk) {
+    session.command("run 25");
+    const double energy = session.equal("ke+c_rotation+pe");
+    EXPECT_LE(energy, previous + 1e-6 * initial) << "chunk " << chunk;
+    previous = energy;
+  }
+  EXPECT_GT(initial - previous, 0.3 * kinetic) << "damping and friction must dissipate the agitation";
+}
+
+TEST_F(PairGranHertzMindlin, StaticNormalForcesEqualPairGranularHertzMaterial)
+{
+  auto static_forces = [&](const std::string &pair) {
+    LammpsSession session;
+    session.commands(packing_setup(data) + pair + "velocity all set 0 0 0\nset group all omega 0 0 0\nrun 0\n");
+    return session.gather_vec3("f");
+  };
+  const auto ours = static_forces(pair_commands(0.3, 0.5));
+  const auto reference = static_forces("pair_style granular\n"
+                                       "pair_coeff * * hertz/material 70e9 0.0 0.3 tangential linear_nohistory 0 0\n");
+  EXPECT_GT(max_abs(ours), 1e-3);
+  EXPECT_LT(relative_difference(ours, reference), 1e-12);
+}
+
+TEST_F(PairGranHertzMindlin, ShortRunStaysCloseToPairGranularMindlinRescaleForce)
+{
+  // Same elastic law; the differences are the lever arms in v_rel (R - h/2 here, R there) and the
+  // order of the objectivity operations, both O(h/a) per step.
+  auto forces_after_run = [&](const std::string &pair) {
+    LammpsSession session;
+    session.commands(packing_setup(data) + pair + "fix integrate all nve/sphere\nrun 300\n");
+    return session.gather_vec3("f");
+  };
+  const auto ours = forces_after_run(pair_commands(0.3, 0.0));
+  const auto reference = forces_after_run(
+      "pair_style granular\n"
+      "pair_coeff * * hertz/material 70e9 0.0 0.3 tangential mindlin_rescale/force NULL 0.0 0.3\n");
+  const double difference = relative_difference(ours, reference);
+  RecordProperty("relative_force_difference", std::to_string(difference));
+  std::printf("[ measured ] |f - f_granular| / max|f| after 300 steps: %.3g\n", difference);
+  EXPECT_LT(difference, 2e-3);
+  EXPECT_GT(difference, 0.0);
+}
+
+TEST_F(PairGranHertzMindlin, NewtonOnEqualsNewtonOff)
+{
+  auto forces = [&](const std::string &newton) {
+    LammpsSession session;
+    session.commands(packing_setup(data, newton) + pair_commands(0.3, 0.5) +
+                     "fix integrate all nve/sphere\nrun 200\n");
+    auto f = session.gather_vec3("f");
+    const double pressure = session.equal("press");
+    f[-1] = {pressure, session.equal("pe"), 0.0};    // global checks ride along under a reserved key
+    return f;
+  };
+  const auto on = forces("on"), off = forces("off");
+  EXPECT_LT(relative_difference(on, off), 1e-9);
+  EXPECT_NEAR(on.at(-1)[0] / off.at(-1)[0], 1.0, 1e-9);
+  EXPECT_NEAR(on.at(-1)[1] / off.at(-1)[1], 1.0, 1e-9);
+}
+
+TEST_F(PairGranHertzMindlin, OneRankEqualsTwoRanks)
+{
+  int nprocs = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
+  if (nprocs < 2) GTEST_SKIP() << "needs mpirun -np 2";
+  auto forces = [&](LammpsSession &session) {
+    session.commands(packing_setup(data) + pair_commands(0.3, 0.5) + "fix integrate all nve/sphere\nrun 200\n");
+    return session.gather_vec3("f");
+  };
+  std::map<long, Vec3> two_ranks;
+  {
+    LammpsSession parallel;    // one live instance at a time gets the plugin's styles
+    two_ranks = forces(parallel);
+  }
+  const auto one_rank = on_rank_zero(forces);
+  EXPECT_LT(relative_difference(two_ranks, one_rank), 1e-9);
+}
+
+TEST_F(PairGranHertzMindlin, SplitRunEqualsContinuousRun)
+{
+  auto forces = [&](const std::string &runs) {
+    LammpsSession session;
+    session.commands(packing_setup(data) + pair_commands(0.3, 0.0) + "fix integrate all nve/sphere\n" + runs);
+    return session.gather_vec3("f");
+  };
+  const auto continuous = forces("run 200\n");
+  const auto split = forces("run 100\nrun 100\n");
+  // equal up to the summation order of the neighbour list rebuilt at the second run's set-up
+  EXPECT_LT(relative_difference(continuous, split), 1e-10);
+}
+
+TEST_F(PairGranHertzMindlin, RestartContinuesWithHistoryAndCutoff)
+{
+  const std::string restart = temp_path("state.restart");
+  std::map<long, Vec3> continued;
+  double cutoff_before = 0.0;
+  {
+    LammpsSession session;
+    session.commands(packing_setup(data) + pair_commands(0.3, 0.5) + "fix integrate all nve/sphere\nrun 100\n");
+    // the safe form (lammps-notes.md: write_restart right after run wipes tangential history)
+    session.commands("run 0 post no\nwrite_restart " + restart + " noinit\nrun 100\n");
+    continued = session.gather_vec3("f");
+    cutoff_before = session.lmp->neighbor->cutneighmax;
+  }
+  LammpsSession session;
+  session.commands("read_restart " + restart + "\n"
+                   "neighbor 1e-5 bin\nneigh_modify delay 0 every 1 check yes\ncomm_modify vel yes\n"
+                   "fix integrate all nve/sphere\nrun 100\n");
+  EXPECT_DOUBLE_EQ(session.lmp->neighbor->cutneighmax, cutoff_before);
+  EXPECT_LT(relative_difference(session.gather_vec3("f"), continued), 1e-12);
+}
+
+TEST_F(PairGranHertzMindlin, NewPairCoeffKeepsContactHistory)
+{
+  auto forces = [&](const std::string &between) {
+    LammpsSession session;
+    session.commands(packing_setup(data) + pair_commands(0.3, 0.0) + "fix integrate all nve/sphere\nrun 100\n" +
+                     between + "run 100\n");
+    return session.gather_vec3("f");
+  };
+  const auto untouched = forces("");
+  const auto reissued = forces(pair_commands(0.3, 0.0).substr(pair_commands(0.3, 0.0).find('\n') + 1));
+  EXPECT_LT(relative_difference(untouched, reissued), 1e-13);
+  // a real change of mu changes the forces (the check above is not vacuous)
+  const auto frictionless = forces(std::string(GLASS_COEFF) + "0.0 0.0\n");
+  EXPECT_GT(relative_difference(untouched, frictionless), 1e-4);
+}
+
+TEST_F(PairGranHertzMindlin, BadInputIsRefusedWithMessage)
+{
+  LammpsSession session;
+  session.commands(packing_setup(data));
+  session.command("pair_style gran/hertz/mindlin");
+  EXPECT_NE(session.error_of("pair_coeff * * 70e9 0.3 0.3").find("takes 6 arguments, got 5"), std::string::npos);
+  EXPECT_NE(session.error_of("pair_coeff * * -1 0.3 0.3 0.5").find("Young's modulus E = -1 must be > 0"),
+            std::string::npos);
+  EXPECT_NE(session.error_of("pair_coeff * * 70e9 0.6 0.3 0.5").find("Poisson ratio nu = 0.6"), std::string::npos);
+  EXPECT_NE(session.error_of("pair_coeff * * 70e9 -1 0.3 0.5").find("must lie in (-1, 0.5]"), std::string::npos);
+  EXPECT_NE(session.error_of("pair_coeff * * 70e9 0.3 -0.1 0.5").find("friction coefficient mu = -0.1"),
+            std::string::npos);
+  EXPECT_NE(session.error_of("pair_coeff * * 70e9 0.3 0.3 -2").find("damping ratio zeta = -2"), std::string::npos);
+  EXPECT_NE(session.error_of("pair_coeff * * 70e9 abc 0.3 0.5").find("abc"), std::string::npos);
+  EXPECT_NE(session.error_of("pair_style gran/hertz/mindlin rescale maybe").find("maybe"), std::string::npos);
+  EXPECT_NE(session.error_of("pair_style gran/hertz/mindlin coulomb viscous").find("expected elastic or total"),
+            std::string::npos);
+  EXPECT_NE(session.error_of("pair_style gran/hertz/mindlin spin yes").find("Unknown pair_style gran/hertz/mindlin keyword 'spin'"),
+            std::string::npos);
+  session.commands("pair_style gran/hertz/mindlin\npair_coeff * * 70e9 0.3 0.3 0.5\ncomm_modify vel no\n");
+  EXPECT_NE(session.error_of("run 0").find("comm_modify vel yes"), std::string::npos);
+}
+
+TEST(PairGranHertzMindlinStyle, RequiresSphereAtomsAnd3d)
+{
+  {
+    LammpsSession atomic;
+    atomic.commands("units si\natom_style atomic\nregion box block 0 1 0 1 0 1\ncreate_box 1 box\n"
+                    "mass 1 1\npair_style gran/hertz/mindlin\npair_coeff * * 70e9 0.3 0.3 0.5\n");
+    EXPECT_NE(atomic.error_of("run 0").find("requires atom style sphere"), std::string::npos);
+  }
+  LammpsSession flat;
+  flat.commands("units si\ndimension 2\natom_style sphere\ncomm_modify vel yes\nboundary p p p\n"
+                "region box block 0 1 0 1 -0.1 0.1\ncreate_box 1 box\n"
+                "pair_style gran/hertz/mindlin\npair_coeff * * 70e9 0.3 0.3 0.5\n");
+  EXPECT_NE(flat.error_of("run 0").find("requires a 3d simulation"), std::string::npos);
+}

@@ -1,0 +1,33 @@
+import os
+import sys
+
+import numpy as np
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+if ROOT not in sys.path:
+    sys.path.insert(0, ROOT)
+
+FIXTURE_RUN = os.path.join(ROOT, "tests", "python", "fixtures", "run")
+
+
+def fcc_positions(cells, spacing):
+    """FCC crystal with nearest-neighbour distance `spacing`: positions and cubic box side."""
+    cube = spacing * np.sqrt(2.0)
+    basis = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]])
+    grid = np.array([[i, j, k] for i in range(cells) for j in range(cells) for k in range(cells)])
+    return ((grid[:, None, :] + basis[None]).reshape(-1, 3)) * cube, np.full(3, cells * cube)
+
+
+@pytest.fixture(scope="session")
+def fixture_run():
+    return FIXTURE_RUN
+
+
+@pytest.fixture(scope="session")
+def analysed_fixture(tmp_path_factory):
+    """The whole command line once on the fixture run: report, tables, every figure."""
+    from analysis.cli import main
+    out = str(tmp_path_factory.mktemp("analysis"))
+    assert main([FIXTURE_RUN, "--out", out]) == 0
+    return out

@@ -1,0 +1,46 @@
+"""The command line on the fixture run: every figure (PNG and PDF), Table I, the report."""
+import csv
+import os
+
+import pytest
+
+from analysis.figures import FIGURES
+from analysis.reference import TABLE_I
+
+
+@pytest.mark.parametrize("stem", sorted(FIGURES))
+def test_figure_is_written(analysed_fixture, stem):
+    for extension in ("png", "pdf"):
+        path = os.path.join(analysed_fixture, "figures", f"{stem}.{extension}")
+        assert os.path.getsize(path) > 1000, path
+
+
+def test_report_links_every_figure_and_table(analysed_fixture):
+    report = open(os.path.join(analysed_fixture, "report.md")).read()
+    for stem in FIGURES:
+        assert f"(figures/{stem}.png)" in report
+    for name in ("table1.md", "table1.csv", "states.csv"):
+        assert f"({name})" in report
+        assert os.path.isfile(os.path.join(analysed_fixture, name))
+    assert "contacts of pushed rattlers | 3 | 3" in report
+
+
+def test_table_one_has_the_run_next_to_the_paper(analysed_fixture, fixture_run):
+    with open(os.path.join(analysed_fixture, "table1.csv")) as handle:
+        rows = list(csv.DictReader(handle))
+    sources = [(r["series"], r["source"]) for r in rows]
+    assert sources == [("A", "this run"), ("A", "paper II"), ("A0", "this run"), ("A0", "paper II")]
+    paper = rows[1]
+    assert float(paper["phi"]) == TABLE_I["A"]["phi"][0] and float(paper["zstar_std"]) == TABLE_I["A"]["zstar"][1]
+    run = rows[0]
+    assert run["samples"] == "2"
+    with open(os.path.join(fixture_run, "summary.tsv")) as handle:
+        initial = [r for r in csv.DictReader(handle, delimiter="\t") if r["leg"] == "assemble" and r["series"] == "A"]
+    mean_phi = sum(float(r["phi"]) for r in initial) / len(initial)
+    assert float(run["phi"]) == pytest.approx(mean_phi, rel=1e-8)
+
+
+def test_only_option_makes_just_the_named_figure(tmp_path, fixture_run):
+    from analysis.cli import main
+    assert main([fixture_run, "--out", str(tmp_path), "--only", "fig06_dphi_irr"]) == 0
+    assert sorted(os.listdir(tmp_path / "figures")) == ["fig06_dphi_irr.pdf", "fig06_dphi_irr.png"]

@@ -1,0 +1,253 @@
+// The cell law of fix press/quasistatic (cell_controller.h) against closed forms: the stiffness
+// estimate against finite differences of Hertz contact stresses, the rate cap, and the closed loop
+// on an affine Hertz lattice (exponential decay, no overshoot, the same number of steps at any P).
+#include "cell_controller.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <random>
+#include <vector>
+
+using namespace isopack;
+
+namespace {
+
+constexpr double YOUNGS = 70e9, POISSON = 0.3, DIAMETER = 1e-3, DENSITY = 2500.0;
+const double PLANE_MODULUS = YOUNGS / (1.0 - POISSON * POISSON);
+const double EFFECTIVE_MODULUS = PLANE_MODULUS / 2.0;    // E* of two equal glass beads
+const double MASS = DENSITY * M_PI * DIAMETER * DIAMETER * DIAMETER / 6.0;
+
+double hertz(double effective_radius, double overlap)
+{
+  return overlap > 0.0 ? 4.0 / 3.0 * EFFECTIVE_MODULUS * std::sqrt(effective_radius) * std::pow(overlap, 1.5) : 0.0;
+}
+
+// A periodic cell with a set of contacts given by branch vectors between equal or unequal beads.
+struct Contact {
+  double branch[3];    // r = x_i - x_j at zero strain
+  double radius_sum, effective_radius;
+};
+
+// Contact stress sigma^c_alpha = (1/Omega) sum N d n_alpha^2 after an affine strain (extension positive).
+void contact_stress(const std::vector<Contact> &contacts, double volume, const double strain[3], double stress[3])
+{
+  for (int k = 0; k < 3; k++) stress[k] = 0.0;
+  double strained_volume = volume;
+  for (int k = 0; k < 3; k++) strained_volume *= 1.0 + strain[k];
+  for (const auto &c : contacts) {
+    double r[3], d2 = 0.0;
+    for (int k = 0; k < 3; k++) {
+      r[k] = c.branch[k] * (1.0 + strain[k]);
+      d2 += r[k] * r[k];
+    }
+    const double d = std::sqrt(d2);
+    const double force = hertz(c.effective_radius, c.radius_sum - d);
+    for (int k = 0; k < 3; k++) stress[k] += force * r[k] * r[k] / d / strained_volume;
+  }
+}
+
+AffineStiffnessSums sums_of(const std::vector<Contact> &contacts)
+{
+  AffineStiffnessSums sums;
+  for (const auto &c : contacts) {
+    const double d = std::sqrt(c.branch[0] * c.branch[0] + c.branch[1] * c.branch[1] + c.branch[2] * c.branch[2]);
+    const double n[3] = {c.branch[0] / d, c.branch[1] / d, c.branch[2] / d};
+    sums.add_contact(c.radius_sum - d, d, n, c.effective_radius);
+  }
+  return sums;
+}
+
+std::vector<Contact> random_contacts(int count, unsigned seed)
+{
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0), size(0.8, 1.2), depth(1e-6, 1e-4);
+  std::vector<Contact> contacts;
+  while (static_cast<int>(contacts.size()) < count) {
+    double n[3] = {uniform(gen), uniform(gen), uniform(gen)};
+    const double norm = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (norm > 1.0 || norm < 0.1) continue;
+    const double ri = 0.5e-3 * size(gen), rj = 0.5e-3 * size(gen);
+    const double d = (ri + rj) * (1.0 - depth(gen));
+    contacts.push_back({{d * n[0] / norm, d * n[1] / norm, d * n[2] / norm}, ri + rj, ri * rj / (ri + rj)});
+  }
+  return contacts;
+}
+
+// Simple cubic lattice of spacing s: one contact per axis per bead, sigma = N(a - s)/s^2.
+double simple_cubic_stress(double spacing)
+{
+  return hertz(DIAMETER / 4.0, DIAMETER - spacing) / (spacing * spacing);
+}
+
+double simple_cubic_stiffness(double spacing)
+{
+  const double overlap = DIAMETER - spacing;
+  return 2.0 * EFFECTIVE_MODULUS * std::sqrt(DIAMETER / 4.0 * overlap) / spacing;    // K_N s^2 / s^3
+}
+
+}    // namespace
+
+TEST(CellController, StiffnessMatchesFiniteDifferenceOfHertzStress)
+{
+  const auto contacts = random_contacts(400, 7);
+  const double volume = 2e-7;
+  const double zero[3] = {0, 0, 0};
+  double stress[3];
+  contact_stress(contacts, volume, zero, stress);
+  double stiffness[3];
+  affine_stiffness(sums_of(contacts), stress[0] + stress[1] + stress[2], stiffness);
+
+  // isotropic strain: the row sums of C = d sigma_alpha / d epsilon (normal-only, lever arms fixed)
+  const double step = 1e-9;
+  const double plus[3] = {step, step, step}, minus[3] = {-step, -step, -step};
+  double stress_plus[3], stress_minus[3];
+  contact_stress(contacts, volume, plus, stress_plus);
+  contact_stress(contacts, volume, minus, stress_minus);
+  for (int k = 0; k < 3; k++) {
+    const double measured = -(stress_plus[k] - stress_minus[k]) / (2.0 * step);
+    // the estimate neglects the change of lever arm and volume: terms of relative order h/a <= 1e-4
+    EXPECT_NEAR(stiffness[k], measured, 5e-3 * measured) << "axis " << k;
+  }
+}
+
+TEST(CellController, StiffnessOfSimpleCubicLatticeIsKnOverSpacing)
+{
+  const double spacing = DIAMETER * (1.0 - 5e-5);
+  const std::vector<Contact> contacts = {{{spacing, 0, 0}, DIAMETER, DIAMETER / 4.0},
+                                         {{0, spacing, 0}, DIAMETER, DIAMETER / 4.0},
+                                         {{0, 0, spacing}, DIAMETER, DIAMETER / 4.0}};
+  const double volume = spacing * spacing * spacing;
+  const double zero[3] = {0, 0, 0};
+  double stress[3], stiffness[3];
+  contact_stress(contacts, volume, zero, stress);
+  EXPECT_NEAR(stress[0], simple_cubic_stress(spacing), 1e-12 * stress[0]);
+  affine_stiffness(sums_of(contacts), stress[0] + stress[1] + stress[2], stiffness);
+  for (int k = 0; k < 3; k++) EXPECT_NEAR(stiffness[k], simple_cubic_stiffness(spacing), 1e-9 * stiffness[k]);
+}
+
+TEST(CellController, NoContactOrTensionGivesZeroStiffness)
+{
+  double stiffness[3] = {1, 1, 1};
+  affine_stiffness(AffineStiffnessSums{}, 1e4, stiffness);
+  for (double b : stiffness) EXPECT_EQ(b, 0.0);
+  const auto contacts = random_contacts(10, 3);
+  affine_stiffness(sums_of(contacts), -5.0, stiffness);
+  for (double b : stiffness) EXPECT_EQ(b, 0.0);
+}
+
+TEST(CellController, RateCapIsTheInertiaNumberBound)
+{
+  const double pressure = 1e4;
+  const double cap = strain_rate_cap(1e-3, pressure, DIAMETER, MASS);
+  EXPECT_NEAR(cap, 1e-3 * std::sqrt(pressure * DIAMETER / MASS), 1e-15 * cap);
+  EXPECT_NEAR(inertia_number(cap, pressure, DIAMETER, MASS), 1e-3, 1e-15);
+
+  CellParameters params;
+  params.imax = 1e-3;
+  // a gas (no stiffness) moves at the cap, towards the target
+  EXPECT_DOUBLE_EQ(controlled_strain_rate(0.0, pressure, 0.0, pressure, DIAMETER, MASS, 1e-7, params), -cap);
+  EXPECT_DOUBLE_EQ(controlled_strain_rate(3 * pressure, pressure, 0.0, pressure, DIAMETER, MASS, 1e-7, params), cap);
+  EXPECT_EQ(controlled_strain_rate(pressure, pressure, 0.0, pressure, DIAMETER, MASS, 1e-7, params), 0.0);
+  // a stiff packing far from the target is clamped too; close to it the rate is proportional
+  const double stiffness = 4e8;
+  EXPECT_DOUBLE_EQ(controlled_strain_rate(10 * pressure, pressure, stiffness, pressure, DIAMETER, MASS, 1e-7, params),
+                   cap);
+  const double stress = pressure + 0.01;
+  const double small = controlled_strain_rate(stress, pressure, stiffness, pressure, DIAMETER, MASS, 1e-7, params);
+  const double relaxation_time = params.relaxation * std::sqrt(MASS / (DIAMETER * stiffness));
+  EXPECT_NEAR(small, (stress - pressure) / (stiffness * relaxation_time), 1e-12 * std::fabs(small));
+  EXPECT_GT(small, 0.0);    // over-compressed: the cell extends
+}
+
+TEST(CellController, AdvanceLengthIntegratesConstantStrainRate)
+{
+  EXPECT_NEAR(advance_length(2.0, 0.1, 0.5), 2.0 * std::exp(0.05), 1e-15);
+  EXPECT_EQ(advance_length(2.0, 0.0, 0.5), 2.0);
+}
+
+namespace {
+
+// The closed loop on an affine simple cubic lattice: every step the controller sets the rate from
+// the stress and stiffness of the current spacing. Returns the number of steps until the
+// relative stress error stays below tol; records the error history.
+int steps_to_target(double pressure, double start_spacing, double dt_fraction, double tol, double imax,
+                    std::vector<double> *errors = nullptr, double *max_inertia = nullptr)
+{
+  CellParameters params;
+  params.imax = imax;
+  const double kappa = std::pow(PLANE_MODULUS / pressure, 2.0 / 3.0);
+  const double tau = std::sqrt(MASS / (DIAMETER * pressure));
+  const double dt = dt_fraction * 1.2 * tau / std::sqrt(kappa);    // fraction of the contact duration
+  double spacing = start_spacing;
+  for (int step = 0; step < 100000; step++) {
+    const double stress = simple_cubic_stress(spacing);
+    const double error = (stress - pressure) / pressure;
+    if (errors) errors->push_back(error);
+    if (std::fabs(error) < tol) return step;
+    const double stiffness = stress > 0.0 ? simple_cubic_stiffness(spacing) : 0.0;
+    const double rate = controlled_strain_rate(stress, pressure, stiffness, pressure, DIAMETER, MASS, dt, params);
+    if (max_inertia) *max_inertia = std::max(*max_inertia, inertia_number(rate, pressure, DIAMETER, MASS));
+    spacing = advance_length(spacing, rate, dt);
+  }
+  return -1;
+}
+
+// Spacing of a simple cubic lattice under P: N(a - s) = P s^2, by bisection.
+double simple_cubic_spacing(double pressure)
+{
+  double lo = DIAMETER * 0.9, hi = DIAMETER;
+  for (int i = 0; i < 200; i++) {
+    const double mid = 0.5 * (lo + hi);
+    (simple_cubic_stress(mid) > pressure ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}    // namespace
+
+TEST(CellController, AffineLatticeRelaxesWithoutOvershoot)
+{
+  const double pressure = 1e4;
+  const double start = simple_cubic_spacing(pressure / std::sqrt(10.0));    // the target rose by sqrt(10)
+  std::vector<double> errors;
+  double max_inertia = 0.0;
+  const int steps = steps_to_target(pressure, start, 0.05, 1e-6, 1e-3, &errors, &max_inertia);
+  ASSERT_GT(steps, 0);
+  EXPECT_LE(max_inertia, 1e-3 * (1 + 1e-12));
+  for (size_t i = 1; i < errors.size(); i++) {
+    EXPECT_LE(errors[i - 1], 0.0) << "step " << i;    // approached from below, never crossed
+    EXPECT_GE(errors[i], errors[i - 1]) << "step " << i;
+  }
+}
+
+TEST(CellController, StepsToTargetAreTheSameAtAnyPressure)
+{
+  // with dt a fixed fraction of the contact duration, the law is dimensionless: the same number of
+  // steps from P/sqrt(10) to P at 10 kPa and at 10 MPa (up to the nonlinearity of h/a ~ 1/kappa).
+  // The inertia cap is not: it is set in units of tau, the contact time in units of kappa^-1/2 tau,
+  // so it is lifted here and checked to bind more at high pressure.
+  const int low = steps_to_target(1e4, simple_cubic_spacing(1e4 / std::sqrt(10.0)), 0.05, 1e-4, 1.0);
+  const int high = steps_to_target(1e7, simple_cubic_spacing(1e7 / std::sqrt(10.0)), 0.05, 1e-4, 1.0);
+  ASSERT_GT(low, 0);
+  ASSERT_GT(high, 0);
+  EXPECT_NEAR(low, high, 0.05 * low);
+  const int capped_low = steps_to_target(1e4, simple_cubic_spacing(1e4 / std::sqrt(10.0)), 0.05, 1e-4, 1e-3);
+  const int capped_high = steps_to_target(1e7, simple_cubic_spacing(1e7 / std::sqrt(10.0)), 0.05, 1e-4, 1e-3);
+  EXPECT_GE(capped_low, low);
+  EXPECT_GT(capped_high - high, capped_low - low);
+}
+
+TEST(CellController, NetworkWatchReportsLossOnceDuringExtension)
+{
+  NetworkWatch watch;
+  EXPECT_FALSE(watch.update(0.2, true));     // a gas before it ever was a network: silent
+  EXPECT_FALSE(watch.update(4.5, false));    // a rigid packing
+  EXPECT_FALSE(watch.update(2.0, true));     // unloading, contacts open, not yet a gas
+  EXPECT_FALSE(watch.update(0.5, false));    // few contacts but compressing: not a decompression
+  EXPECT_TRUE(watch.update(0.5, true));      // lost while extending
+  EXPECT_FALSE(watch.update(0.0, true));     // reported once
+  EXPECT_FALSE(watch.update(2.5, true));     // chatter below the rigid threshold does not re-arm
+  EXPECT_FALSE(watch.update(0.5, true));
+  EXPECT_FALSE(watch.update(6.0, false));    // rigid again: armed
+  EXPECT_TRUE(watch.update(0.9, true));
+}
