@@ -1,15 +1,19 @@
 // Equations of motion of the sides of a stress-controlled periodic cell (physics.md section 2),
 // used by fix press/quasistatic (doc/fix_press_quasistatic.md). Pure and header-only.
 //
-// The law is first order in the strain: along each axis the strain rate makes the stress error
-// relax in a time T_alpha set by the packing itself,
-//     de_alpha/dt = (sigma_alpha - Sigma_alpha) / (B_alpha T_alpha),   T_alpha = c_T sqrt(m / (a B_alpha)),
-// clamped to |de_alpha/dt| <= I_max sqrt(a P / m) (eq. 10). B_alpha is the affine stiffness of the
-// contact network along alpha (the stress change per unit strain when the whole cell strains
-// isotropically), so that in the affine approximation sigma - Sigma decays as exp(-t/T_alpha) at
-// any pressure: a grain-scale time sqrt(m/(a B)) (about the contact time of the binary collision) is
-// the only time scale of the law, and c_T is dimensionless. Without contacts (a gas) B = 0 and the
-// cell moves at the rate cap. Strain rates are positive in extension; stresses are compression positive.
+// Along each axis alpha the strain rate e_alpha (extension positive; stresses compression positive)
+// follows a damped second-order law: it relaxes, in a response time T_r, towards the rate that
+// would bring the stress to its target in a time T,
+//     T_r de_alpha/dt = clamp((sigma_alpha - Sigma_alpha) / (B_alpha T), +-e_max) - e_alpha,
+//     T = c_T t_alpha,  T_r = c_r t_alpha,  t_alpha = sqrt(m / (a B_alpha)),
+//     |e_alpha| <= e_max = I_max sqrt(a P / m)  (eq. 10, a hard clamp at every step),
+// with B_alpha the affine stiffness of the contact network along alpha (the stress change per unit
+// isotropic strain, estimated from the contacts, see AffineStiffnessSums), never less than P (the
+// bulk modulus of a gas is of order P). In the affine approximation sigma - Sigma obeys
+// T_r T x'' + T x' + x = 0: c_T = 4 c_r is critical damping, and the only time scale is the grain-scale
+// time t_alpha (about a binary contact duration), so c_T and c_r are dimensionless and no gain depends
+// on the pressure. The response time T_r keeps the law stable against the viscous stress its own
+// rate creates in the contacts (-eta e), which a first-order law would feed back step by step.
 #ifndef ISOPACK_CELL_CONTROLLER_H
 #define ISOPACK_CELL_CONTROLLER_H
 
@@ -51,6 +55,7 @@ inline void affine_stiffness(const AffineStiffnessSums &sums, double contact_pre
 
 struct CellParameters {
   double relaxation = 2.0;    // c_T: stress relaxation time in units of sqrt(m/(a B))
+  double response = 0.5;      // c_r: response time of the strain rate, same units
   double imax = 1e-3;         // inertia-number cap
 };
 
@@ -66,16 +71,19 @@ inline double inertia_number(double strain_rate, double pressure, double diamete
   return std::fabs(strain_rate) * std::sqrt(mass / (diameter * pressure));
 }
 
-// Strain rate of one axis for the next step. dt bounds the relaxation time from below (T >= dt),
-// so that one step never goes beyond the target in the affine approximation.
-inline double controlled_strain_rate(double stress, double target, double stiffness, double pressure,
-                                     double diameter, double mass, double dt, const CellParameters &params)
+// Strain rate of one axis for the next step, from the rate of the last step. The time step bounds
+// T from below by dt and T_r by 2 dt, the limits of stability of the explicit update.
+inline double controlled_strain_rate(double previous_rate, double stress, double target, double stiffness,
+                                     double pressure, double diameter, double mass, double dt,
+                                     const CellParameters &params)
 {
   const double cap = strain_rate_cap(params.imax, pressure, diameter, mass);
-  const double error = stress - target;
-  if (stiffness <= 0.0) return error > 0.0 ? cap : (error < 0.0 ? -cap : 0.0);
-  const double relaxation_time = std::max(params.relaxation * std::sqrt(mass / (diameter * stiffness)), dt);
-  const double rate = error / (stiffness * relaxation_time);
+  const double modulus = std::max(stiffness, pressure);
+  const double grain_time = std::sqrt(mass / (diameter * modulus));
+  const double relaxation_time = std::max(params.relaxation * grain_time, dt);
+  const double response_time = std::max(params.response * grain_time, 2.0 * dt);
+  const double wanted = std::clamp((stress - target) / (modulus * relaxation_time), -cap, cap);
+  const double rate = previous_rate + (dt / response_time) * (wanted - previous_rate);
   return std::clamp(rate, -cap, cap);
 }
 

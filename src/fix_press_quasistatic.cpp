@@ -40,7 +40,7 @@ FixPressQuasistatic::FixPressQuasistatic(LAMMPS *lmp, int narg, char **arg) :
     spin_releases(0), network_losses(0)
 {
   const std::string usage = "fix press/quasistatic: expected 'fix ID group press/quasistatic "
-                            "iso P | x Px y Py z Pz [imax I] [relax c] [tolerance force eF stress eS energy eE] "
+                            "iso P | x Px y Py z Pz [imax I] [relax c] [response c] [tolerance force eF stress eS energy eE] "
                             "[rattlers release|keep]'";
   imax.value = cell.imax;
   bool given[3] = {false, false, false};
@@ -74,6 +74,12 @@ FixPressQuasistatic::FixPressQuasistatic(LAMMPS *lmp, int narg, char **arg) :
       cell.relaxation = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (cell.relaxation <= 0.0)
         error->all(FLERR, "fix press/quasistatic: relax must be a number > 0, got {}", arg[iarg + 1]);
+      iarg += 2;
+    } else if (key == "response") {
+      need(1);
+      cell.response = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (cell.response <= 0.0)
+        error->all(FLERR, "fix press/quasistatic: response must be a number > 0, got {}", arg[iarg + 1]);
       iarg += 2;
     } else if (key == "rattlers") {
       need(1);
@@ -263,7 +269,7 @@ void FixPressQuasistatic::post_integrate()
   const double pressure_now = mean_target() / nktv2p;
   double new_length[3];
   for (int k = 0; k < 3; k++) {
-    strain_rate[k] = isopack::controlled_strain_rate(control_stress[k] / nktv2p, target_now[k] / nktv2p,
+    strain_rate[k] = isopack::controlled_strain_rate(strain_rate[k], control_stress[k] / nktv2p, target_now[k] / nktv2p,
                                                      control_stiffness[k] / nktv2p, pressure_now, mean_diameter, mass,
                                                      update->dt, cell);
     new_length[k] = isopack::advance_length(domain->prd[k], strain_rate[k], update->dt);

@@ -220,8 +220,9 @@ TEST(PressQuasistatic, SimpleCubicCrystalEndsAtHertzSpacing)
   EXPECT_NEAR(s.equal("lx") / 3.0, spacing[0], 1e-6 * spacing[0]);
   EXPECT_NEAR(s.equal("ly") / 3.0, spacing[1], 1e-6 * spacing[1]);
   EXPECT_NEAR(s.equal("lz") / 3.0, spacing[2], 1e-6 * spacing[2]);
-  // the overlap itself, a far finer measure: 1e-4 in stress is 2/3 1e-4 in overlap
-  EXPECT_NEAR(DIAMETER - s.equal("lx") / 3.0, DIAMETER - spacing[0], 1e-4 * (DIAMETER - spacing[0]));
+  // the overlap itself, a far finer measure: 1e-4 in stress is 2/3 1e-4 in overlap, and the
+  // viscous stress of the last, slow cell motion is part of the stress (eq. 5)
+  EXPECT_NEAR(DIAMETER - s.equal("lx") / 3.0, DIAMETER - spacing[0], 3e-4 * (DIAMETER - spacing[0]));
   EXPECT_NEAR(entry(s, SIGMA1), pressure, 1e-4 * pressure);
   EXPECT_NEAR(entry(s, COORDINATION), 6.0, 1e-12);
   EXPECT_NEAR(entry(s, PHI), M_PI / 6.0 * std::pow(DIAMETER / spacing[0], 3), 1e-6);

@@ -8,7 +8,11 @@ using isopack_test::LammpsSession;
 
 namespace {
 
-const char *const ISOPACK_STYLES[][2] = {{"pair", "gran/hertz/mindlin"}};
+const char *const ISOPACK_STYLES[][2] = {{"pair", "gran/hertz/mindlin"},
+                                         {"fix", "press/quasistatic"},
+                                         {"compute", "packing"},
+                                         {"compute", "contact/local"},
+                                         {"compute", "structure/factor"}};
 
 void expect_all_styles(LammpsSession &session)
 {

@@ -137,26 +137,52 @@ TEST(CellController, NoContactOrTensionGivesZeroStiffness)
 
 TEST(CellController, RateCapIsTheInertiaNumberBound)
 {
-  const double pressure = 1e4;
+  const double pressure = 1e4, dt = 1e-7;
   const double cap = strain_rate_cap(1e-3, pressure, DIAMETER, MASS);
   EXPECT_NEAR(cap, 1e-3 * std::sqrt(pressure * DIAMETER / MASS), 1e-15 * cap);
   EXPECT_NEAR(inertia_number(cap, pressure, DIAMETER, MASS), 1e-3, 1e-15);
 
   CellParameters params;
   params.imax = 1e-3;
-  // a gas (no stiffness) moves at the cap, towards the target
-  EXPECT_DOUBLE_EQ(controlled_strain_rate(0.0, pressure, 0.0, pressure, DIAMETER, MASS, 1e-7, params), -cap);
-  EXPECT_DOUBLE_EQ(controlled_strain_rate(3 * pressure, pressure, 0.0, pressure, DIAMETER, MASS, 1e-7, params), cap);
-  EXPECT_EQ(controlled_strain_rate(pressure, pressure, 0.0, pressure, DIAMETER, MASS, 1e-7, params), 0.0);
-  // a stiff packing far from the target is clamped too; close to it the rate is proportional
-  const double stiffness = 4e8;
-  EXPECT_DOUBLE_EQ(controlled_strain_rate(10 * pressure, pressure, stiffness, pressure, DIAMETER, MASS, 1e-7, params),
+  // a gas (no stiffness) far from its target approaches the cap from rest, never beyond it
+  double compress = 0.0, extend = 0.0;
+  for (int step = 0; step < 100000; step++) {
+    compress = controlled_strain_rate(compress, 0.0, pressure, 0.0, pressure, DIAMETER, MASS, dt, params);
+    extend = controlled_strain_rate(extend, 3 * pressure, pressure, 0.0, pressure, DIAMETER, MASS, dt, params);
+    ASSERT_LE(std::fabs(compress), cap);
+    ASSERT_LE(std::fabs(extend), cap);
+  }
+  EXPECT_NEAR(compress, -cap, 1e-9 * cap);
+  EXPECT_NEAR(extend, cap, 1e-9 * cap);
+  EXPECT_EQ(controlled_strain_rate(0.0, pressure, pressure, 0.0, pressure, DIAMETER, MASS, dt, params), 0.0);
+  // a cap lowered (or a new target pressure) clamps a rate at once
+  EXPECT_DOUBLE_EQ(controlled_strain_rate(10 * cap, 10 * pressure, pressure, 4e8, pressure, DIAMETER, MASS, dt, params),
                    cap);
-  const double stress = pressure + 0.01;
-  const double small = controlled_strain_rate(stress, pressure, stiffness, pressure, DIAMETER, MASS, 1e-7, params);
-  const double relaxation_time = params.relaxation * std::sqrt(MASS / (DIAMETER * stiffness));
-  EXPECT_NEAR(small, (stress - pressure) / (stiffness * relaxation_time), 1e-12 * std::fabs(small));
-  EXPECT_GT(small, 0.0);    // over-compressed: the cell extends
+  // close to the target: one step moves the rate by dt/T_r towards (sigma - Sigma)/(B T)
+  const double stiffness = 4e8, stress = pressure + 0.01;
+  const double grain_time = std::sqrt(MASS / (DIAMETER * stiffness));
+  const double wanted = (stress - pressure) / (stiffness * params.relaxation * grain_time);
+  const double previous = 0.3 * wanted;
+  const double rate = controlled_strain_rate(previous, stress, pressure, stiffness, pressure, DIAMETER, MASS, dt, params);
+  EXPECT_NEAR(rate, previous + dt / (params.response * grain_time) * (wanted - previous), 1e-12 * wanted);
+  EXPECT_GT(wanted, 0.0);    // over-compressed: the cell extends
+}
+
+TEST(CellController, ViscousFeedbackOfTheOwnRateIsStable)
+{
+  // sigma = Sigma - eta e: the stress the contacts' viscosity opposes to the cell's own rate.
+  // A first-order law (T_r -> 0) alternates in sign when eta > B T; the second-order law settles.
+  const double pressure = 1e4, stiffness = 4e8, dt = 1e-7;
+  CellParameters params;
+  params.imax = 1.0;
+  const double grain_time = std::sqrt(MASS / (DIAMETER * stiffness));
+  const double eta = 5.0 * stiffness * params.relaxation * grain_time;
+  double rate = 1e-3;
+  for (int step = 0; step < 20000; step++) {
+    const double stress = pressure - eta * rate;
+    rate = controlled_strain_rate(rate, stress, pressure, stiffness, pressure, DIAMETER, MASS, dt, params);
+  }
+  EXPECT_LT(std::fabs(rate), 1e-12);
 }
 
 TEST(CellController, AdvanceLengthIntegratesConstantStrainRate)
@@ -178,14 +204,14 @@ int steps_to_target(double pressure, double start_spacing, double dt_fraction, d
   const double kappa = std::pow(PLANE_MODULUS / pressure, 2.0 / 3.0);
   const double tau = std::sqrt(MASS / (DIAMETER * pressure));
   const double dt = dt_fraction * 1.2 * tau / std::sqrt(kappa);    // fraction of the contact duration
-  double spacing = start_spacing;
+  double spacing = start_spacing, rate = 0.0;
   for (int step = 0; step < 100000; step++) {
     const double stress = simple_cubic_stress(spacing);
     const double error = (stress - pressure) / pressure;
     if (errors) errors->push_back(error);
     if (std::fabs(error) < tol) return step;
-    const double stiffness = stress > 0.0 ? simple_cubic_stiffness(spacing) : 0.0;
-    const double rate = controlled_strain_rate(stress, pressure, stiffness, pressure, DIAMETER, MASS, dt, params);
+    const double stiffness = simple_cubic_stiffness(spacing);
+    rate = controlled_strain_rate(rate, stress, pressure, stiffness, pressure, DIAMETER, MASS, dt, params);
     if (max_inertia) *max_inertia = std::max(*max_inertia, inertia_number(rate, pressure, DIAMETER, MASS));
     spacing = advance_length(spacing, rate, dt);
   }
@@ -214,8 +240,9 @@ TEST(CellController, AffineLatticeRelaxesWithoutOvershoot)
   const int steps = steps_to_target(pressure, start, 0.05, 1e-6, 1e-3, &errors, &max_inertia);
   ASSERT_GT(steps, 0);
   EXPECT_LE(max_inertia, 1e-3 * (1 + 1e-12));
+  // critically damped in the affine approximation: approached from below, never crossed
   for (size_t i = 1; i < errors.size(); i++) {
-    EXPECT_LE(errors[i - 1], 0.0) << "step " << i;    // approached from below, never crossed
+    EXPECT_LE(errors[i - 1], 0.0) << "step " << i;
     EXPECT_GE(errors[i], errors[i - 1]) << "step " << i;
   }
 }
