@@ -43,7 +43,8 @@ function(isopack_lammps_target target)
   target_compile_definitions(${target} PRIVATE LAMMPS_${lammps_sizes_upper}
     OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
   target_link_libraries(${target} PRIVATE MPI::MPI_CXX)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  # sqrt without the errno branch: the contact loop is bound by square roots and divisions
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter -fno-math-errno)
 endfunction()
 isopack_lammps_target(isopack_styles)
 

@@ -50,8 +50,9 @@ struct LawOptions {
 // Per-contact history, stored by LAMMPS's fix NEIGH_HISTORY as `size` doubles.
 struct TangentialHistory {
   static constexpr int size = 4;
-  Vec tangential_force;       // T, elastic, on i
-  double previous_overlap;    // h at the previous update; 0 marks a new contact
+  Vec tangential_force;                 // T, elastic, on i
+  double previous_tangential_stiffness; // K_T at the previous update (0: new contact). Storing K_T
+                                        // rather than h makes the scale-down K_T/K_T,prev one division.
   static TangentialHistory load(const double *values)
   {
     return {{values[0], values[1], values[2]}, values[3]};
@@ -61,7 +62,7 @@ struct TangentialHistory {
     values[0] = tangential_force.x;
     values[1] = tangential_force.y;
     values[2] = tangential_force.z;
-    values[3] = previous_overlap;
+    values[3] = previous_tangential_stiffness;
   }
 };
 
@@ -91,10 +92,13 @@ inline ContactState contact_state(Vec delta, double distance, const Grain &grain
 {
   ContactState state;
   const double radius_sum = grain_i.radius + grain_j.radius;
+  const double mass_sum = grain_i.mass + grain_j.mass;
+  // one division for 1/d, R* and m* (the inner loop is bound by divisions and square roots)
+  const double inverse = 1.0 / (distance * radius_sum * mass_sum);
   state.overlap = radius_sum - distance;
-  state.normal = (1.0 / distance) * delta;
-  state.effective_radius = grain_i.radius * grain_j.radius / radius_sum;
-  state.effective_mass = grain_i.mass * grain_j.mass / (grain_i.mass + grain_j.mass);
+  state.normal = (radius_sum * mass_sum * inverse) * delta;
+  state.effective_radius = grain_i.radius * grain_j.radius * distance * mass_sum * inverse;
+  state.effective_mass = grain_i.mass * grain_j.mass * distance * radius_sum * inverse;
   state.lever_i = grain_i.radius - 0.5 * state.overlap;
   state.lever_j = grain_j.radius - 0.5 * state.overlap;
   const Vec lever_spin = state.lever_i * grain_i.spin + state.lever_j * grain_j.spin;
@@ -137,20 +141,24 @@ inline double contact_energy(const ContactForce &force, double overlap)
   return 0.4 * force.normal_force * overlap + tangential_part;
 }
 
-// Stage 1, objectivity: T follows the contact. It is projected on the new tangent plane with its
-// magnitude restored (tumbling of n), then turned about n by the pair's spin angle. The turn uses
-// the half-angle (Cayley) form, an exact rotation by 2 atan(theta/2) = theta + O(theta^3).
+// Stage 1, objectivity: T follows the contact. It is projected on the new tangent plane (tumbling of
+// n), turned about n by the pair's spin angle (to first order: by atan(angle)), and its magnitude is
+// restored. The magnitude factor 1/sqrt(1+e) is a short series when e is small, as it is at every
+// quasistatic step (e ~ (rotation per step)^2), and exact otherwise.
 inline Vec follow_contact(Vec tangential_force, Vec normal, double spin_angle)
 {
   const double magnitude_sq = dot(tangential_force, tangential_force);
   if (magnitude_sq == 0.0) return tangential_force;
-  Vec projected = tangential_force - dot(tangential_force, normal) * normal;
-  const double projected_sq = dot(projected, projected);
-  if (projected_sq == 0.0) return {0.0, 0.0, 0.0};
-  projected = std::sqrt(magnitude_sq / projected_sq) * projected;
-  const double half = 0.5 * spin_angle;
-  const double denominator = 1.0 + half * half;
-  return ((1.0 - half * half) / denominator) * projected + (2.0 * half / denominator) * cross(normal, projected);
+  const double along_normal = dot(tangential_force, normal);
+  const Vec projected = tangential_force - along_normal * normal;
+  const Vec turned = projected + spin_angle * cross(normal, projected);
+  // |turned|^2 = |T|^2 (1 - q)(1 + angle^2), q = (T.n)^2 / |T|^2
+  const double lost = along_normal * along_normal / magnitude_sq;
+  if (lost >= 1.0) return {0.0, 0.0, 0.0};
+  const double angle_sq = spin_angle * spin_angle;
+  const double e = angle_sq - lost - lost * angle_sq;
+  const double scale = std::fabs(e) < 1e-3 ? 1.0 - e * (0.5 - e * (0.375 - 0.3125 * e)) : 1.0 / std::sqrt(1.0 + e);
+  return scale * turned;
 }
 
 // Force on i (on j: its opposite) and torques on both grains: tau = -lever n x T.
@@ -180,16 +188,17 @@ inline ContactForce evaluate_contact(const ContactCoefficients &coeff, const Law
   force.normal_stiffness = 2.0 * coeff.effective_modulus * root_overlap_radius;
   force.tangential_stiffness = 8.0 * coeff.effective_shear_modulus * root_overlap_radius;
 
-  const double damping = 2.0 * coeff.damping_ratio * std::sqrt(state.effective_mass * force.normal_stiffness);
   const double normal_velocity = dot(state.relative_velocity, state.normal);
-  force.viscous_force = -damping * normal_velocity;
+  force.viscous_force = coeff.damping_ratio > 0.0
+      ? -2.0 * coeff.damping_ratio * std::sqrt(state.effective_mass * force.normal_stiffness) * normal_velocity
+      : 0.0;
 
   Vec tangential = history.tangential_force;
-  const double previous_overlap = history.previous_overlap > 0.0 ? history.previous_overlap : overlap;
   if (advance) {
     tangential = follow_contact(tangential, state.normal, dt * state.normal_spin);
-    if (options.rescale && overlap < previous_overlap)
-      tangential = std::sqrt(overlap / previous_overlap) * tangential;
+    const double previous_stiffness = history.previous_tangential_stiffness;
+    if (options.rescale && force.tangential_stiffness < previous_stiffness)
+      tangential = (force.tangential_stiffness / previous_stiffness) * tangential;
     const Vec tangential_velocity = state.relative_velocity - normal_velocity * state.normal;
     tangential = tangential - (force.tangential_stiffness * dt) * tangential_velocity;
   } else {
@@ -205,7 +214,7 @@ inline ContactForce evaluate_contact(const ContactCoefficients &coeff, const Law
 
   if (advance) {
     history.tangential_force = tangential;
-    history.previous_overlap = overlap;
+    history.previous_tangential_stiffness = force.tangential_stiffness;
   }
   return force;
 }

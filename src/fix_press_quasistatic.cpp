@@ -22,6 +22,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -224,7 +225,8 @@ void FixPressQuasistatic::init()
   pressure = modify->get_compute_by_id(id_press);
   if (!pressure) error->all(FLERR, "fix press/quasistatic: its pressure compute {} is missing", id_press);
 
-  neighbor->add_request(this, NeighConst::REQ_SIZE);
+  // a full list: every owned grain sees all its contacts, ghosts included (rattler detection)
+  neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_SIZE);
 }
 
 void FixPressQuasistatic::init_list(int, NeighList *ptr)
@@ -325,7 +327,7 @@ void FixPressQuasistatic::measure()
 {
   update_targets();
   measure_stress();
-  measure_stiffness();
+  measure_contacts();
   measure_solid_fraction();
 
   double energy_without_free_spin = 0.0, rotational_energy = 0.0;
@@ -374,14 +376,16 @@ void FixPressQuasistatic::measure_stress()
   }
 }
 
-// Affine stiffness of the contact network (cell_controller.h) from the overlapping pairs.
-void FixPressQuasistatic::measure_stiffness()
+// Affine stiffness of the contact network (cell_controller.h) from the overlapping pairs, and the
+// rattlers: grains without a force-carrying contact (Hertz force, fitted to the virial, below
+// eps_F = tol_F P a^2, physics.md section 3).
+void FixPressQuasistatic::measure_contacts()
 {
   isopack::AffineStiffnessSums sums;
   double **x = atom->x;
   double *radius = atom->radius;
   const int nlocal = atom->nlocal;
-  const bool newton = force->newton_pair;
+  strongest_contact.assign(nlocal, 0.0);
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int *neighbours = list->firstneigh[i];
@@ -393,16 +397,23 @@ void FixPressQuasistatic::measure_stiffness()
       if (distance_sq >= radius_sum * radius_sum || distance_sq == 0.0) continue;
       const double distance = std::sqrt(distance_sq);
       const double normal[3] = {delta[0] / distance, delta[1] / distance, delta[2] / distance};
-      const double weight = (j < nlocal || newton) ? 1.0 : 0.5;
-      sums.add_contact(radius_sum - distance, distance, normal, radius[i] * radius[j] / radius_sum, weight);
+      const double overlap = radius_sum - distance;
+      const double effective_radius = radius[i] * radius[j] / radius_sum;
+      sums.add_contact(overlap, distance, normal, effective_radius, 0.5);    // each pair twice in a full list
+      strongest_contact[i] = std::max(strongest_contact[i], std::sqrt(effective_radius) * std::pow(overlap, 1.5));
     }
   }
   isopack::AffineStiffnessSums global;
   MPI_Allreduce(sums.stiffness_weight, global.stiffness_weight, 3, MPI_DOUBLE, MPI_SUM, world);
   MPI_Allreduce(&sums.virial_weight, &global.virial_weight, 1, MPI_DOUBLE, MPI_SUM, world);
   MPI_Allreduce(&sums.contacts, &global.contacts, 1, MPI_DOUBLE, MPI_SUM, world);
-  isopack::affine_stiffness(global, contact_stress[0] + contact_stress[1] + contact_stress[2], stiffness);
+  const double trace = contact_stress[0] + contact_stress[1] + contact_stress[2];
+  isopack::affine_stiffness(global, trace, stiffness);
   coordination = 2.0 * global.contacts / static_cast<double>(atom->natoms);
+
+  const double volume = domain->xprd * domain->yprd * domain->zprd;
+  const double scale = isopack::fitted_hertz_scale(global, trace / force->nktv2p, volume);
+  for (auto &value : strongest_contact) value *= scale;    // now a force
 }
 
 void FixPressQuasistatic::measure_solid_fraction()
@@ -415,10 +426,10 @@ void FixPressQuasistatic::measure_solid_fraction()
   solid_fraction = 4.0 * MathConst::MY_PI / 3.0 * total / (domain->xprd * domain->yprd * domain->zprd);
 }
 
-// A contactless grain: no force and no torque at all from the last force evaluation.
-static bool contactless(const double *f, const double *torque)
+bool FixPressQuasistatic::rattler(int i) const
 {
-  return f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0 && torque[0] == 0.0 && torque[1] == 0.0 && torque[2] == 0.0;
+  const double force_threshold = tolerances.force * mean_target() / force->nktv2p * mean_diameter * mean_diameter;
+  return strongest_contact[i] < force_threshold;
 }
 
 isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &energy_without_free_spin,
@@ -426,7 +437,7 @@ isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &energy_w
 {
   double **f = atom->f, **torque = atom->torque, **v = atom->v, **omega = atom->omega;
   double local_max[2] = {0.0, 0.0};
-  double local_energy[3] = {0.0, 0.0, 0.0};    // translational, rotational, rotational of contactless
+  double local_energy[3] = {0.0, 0.0, 0.0};    // translational, rotational, rotational of rattlers
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
     const double mass = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
@@ -440,7 +451,7 @@ isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &energy_w
         0.5 * inertia * (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2]);
     local_energy[0] += translational;
     local_energy[1] += rotational;
-    if (contactless(f[i], torque[i])) local_energy[2] += rotational;
+    if (rattler(i)) local_energy[2] += rotational;
   }
   double global_max[2], energy[3];
   MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
@@ -466,13 +477,13 @@ isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &energy_w
   return m;
 }
 
-// Sets the spin of contactless grains to zero; returns the rotational energy removed (all ranks).
+// Sets the spin of rattlers to zero; returns the rotational energy removed (all ranks).
 double FixPressQuasistatic::release_free_spin()
 {
-  double **f = atom->f, **torque = atom->torque, **omega = atom->omega;
+  double **omega = atom->omega;
   double local = 0.0;
   for (int i = 0; i < atom->nlocal; i++) {
-    if (!(atom->mask[i] & groupbit) || !contactless(f[i], torque[i])) continue;
+    if (!(atom->mask[i] & groupbit) || !rattler(i)) continue;
     const double mass = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
     const double inertia = SPHERE_INERTIA * mass * atom->radius[i] * atom->radius[i];
     local += 0.5 * inertia * (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2]);

@@ -20,6 +20,7 @@ FixStyle(press/quasistatic,FixPressQuasistatic);
 #include "equilibrium_test.h"
 
 #include <string>
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -77,6 +78,7 @@ class FixPressQuasistatic : public Fix {
   isopack::EquilibriumReport report;
   isopack::NetworkWatch network;
   bigint spin_releases;
+  std::vector<double> strongest_contact;    // per owned grain: its largest Hertz force
   bigint network_losses;
 
   void parse_setting(Setting &setting, const char *arg, const char *keyword);
@@ -88,7 +90,8 @@ class FixPressQuasistatic : public Fix {
   void measure();
   void keep_for_control();
   void measure_stress();
-  void measure_stiffness();
+  void measure_contacts();
+  bool rattler(int i) const;
   isopack::PackingMeasurement measure_grains(double &energy_without_free_spin, double &rotational_energy);
   double release_free_spin();
   void measure_solid_fraction();

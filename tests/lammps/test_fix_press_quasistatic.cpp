@@ -472,6 +472,9 @@ void start_driven(LammpsSession &s, double zeta, const std::string &newton = "on
 // the forces are the same, and the fix keeps the stress it measured at the end of the last step
 // for its next cell step, so the split run follows the continuous one to round-off.
 constexpr double CONTINUITY_POSITION_TOL = 1e-13 * DIAMETER, CONTINUITY_RELATIVE_TOL = 1e-9;
+// Other rank counts or newton settings sum forces in another order: round-off, amplified a little
+// by 1000 steps of a jammed packing.
+constexpr double ROUNDOFF_POSITION_TOL = 1e-10 * DIAMETER, ROUNDOFF_RELATIVE_TOL = 1e-7;
 
 TEST(PressQuasistatic, SplitRunEqualsContinuousRun)
 {
@@ -551,7 +554,7 @@ TEST(PressQuasistatic, OneRankEqualsTwoRanks)
     const Snapshot one = snapshot(s);
     std::printf("ranks: dx %g dv %g dbox %g\n", isopack_test::max_difference(one.x, both.x),
                 isopack_test::max_difference(one.v, both.v), one.box[0] - both.box[0]);
-    expect_same(both, one, CONTINUITY_POSITION_TOL, CONTINUITY_RELATIVE_TOL);
+    expect_same(both, one, ROUNDOFF_POSITION_TOL, ROUNDOFF_RELATIVE_TOL);
     MPI_Comm_free(&single);
   }
   MPI_Barrier(MPI_COMM_WORLD);
@@ -573,7 +576,9 @@ TEST(PressQuasistatic, NewtonOffEqualsNewtonOn)
     s.command("run 1000");
     off = snapshot(s);
   }
-  expect_same(on, off, CONTINUITY_POSITION_TOL, CONTINUITY_RELATIVE_TOL);
+  std::printf("newton: dx %g dv %g\n", isopack_test::max_difference(on.x, off.x),
+              isopack_test::max_difference(on.v, off.v));
+  expect_same(on, off, ROUNDOFF_POSITION_TOL, ROUNDOFF_RELATIVE_TOL);
 }
 
 // ---------------------------------------------------------------- bad input

@@ -199,7 +199,7 @@ TEST(ContactLaw, CoulombCapKeepsDirectionAndUsesChosenLoad)
   const Vec too_large = {3.0 * normal_force, -4.0 * normal_force, 0.0};
   // approaching: the viscous force is repulsive and raises the "total" limit
   const ContactState state = pair_state(overlap, {0.0, 0.0, -0.01});
-  TangentialHistory elastic{too_large, overlap}, total{too_large, overlap};
+  TangentialHistory elastic{too_large, 0.0}, total{too_large, 0.0};
   const ContactForce capped = evaluate_contact(coeff, {}, state, 0.0, elastic, true);
   EXPECT_NEAR(norm(capped.tangential_force), mu * normal_force, 1e-12 * normal_force);
   EXPECT_NEAR(capped.tangential_force.x / capped.tangential_force.y, -0.75, 1e-12);
@@ -260,7 +260,7 @@ void rigid_rotation(Vec axis, double rate, Vec initial_force, int steps, double 
   const double overlap = 1e-6, distance = DIAMETER - overlap;
   const Vec initial_normal = {0.0, 0.0, 1.0};
   const Vec spin = rate * axis;
-  TangentialHistory history{initial_force, overlap};
+  TangentialHistory history{initial_force, 0.0};
   ContactForce force{};
   for (int step = 1; step <= steps; ++step) {
     const Vec normal = rotate(initial_normal, axis, rate * dt * step);
@@ -306,7 +306,7 @@ TEST(ContactLaw, SetupEvaluationLeavesHistoryUntouched)
       evaluate_contact(glass(0.3, 0.5), {}, pair_state(1e-6, {1, 2, 3}, 10.0), 1e-8, history, false);
   EXPECT_EQ(history.tangential_force.x, before.tangential_force.x);
   EXPECT_EQ(history.tangential_force.y, before.tangential_force.y);
-  EXPECT_EQ(history.previous_overlap, before.previous_overlap);
+  EXPECT_EQ(history.previous_tangential_stiffness, before.previous_tangential_stiffness);
   EXPECT_NEAR(force.tangential_force.x, 1e-3, 1e-18);
 }
 
@@ -318,12 +318,12 @@ TEST(ContactLaw, NewContactStartsFromZeroAndGetsFirstIncrement)
   const ContactForce force = evaluate_contact(coeff, {}, pair_state(overlap, {0, speed, 0}), dt, history, true);
   EXPECT_NEAR(force.tangential_force.y, -mindlin_stiffness(coeff.effective_shear_modulus, DIAMETER / 4, overlap) * speed * dt,
               1e-20);
-  EXPECT_EQ(history.previous_overlap, overlap);
+  EXPECT_EQ(history.previous_tangential_stiffness, mindlin_stiffness(coeff.effective_shear_modulus, DIAMETER / 4, overlap));
 }
 
 TEST(ContactLaw, ContactEnergyFormula)
 {
-  TangentialHistory history{{2e-3, 0, 0}, 1e-6};
+  TangentialHistory history{{2e-3, 0, 0}, 0.0};
   const ContactForce force = evaluate_contact(glass(0.3, 0.0), {}, pair_state(1e-6), 1e-8, history, true);
   const double expected = 0.4 * force.normal_force * 1e-6 + 4e-6 / (2 * force.tangential_stiffness);
   EXPECT_NEAR(contact_energy(force, 1e-6), expected, 1e-12 * expected);

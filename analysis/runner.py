@@ -1,0 +1,303 @@
+"""Runs the LAMMPS decks of lammps-inputs/ for a study: jobs, resumption, progress, summary.tsv.
+
+A job is one sample of one series: the assembling deck (skipped by the deck itself when the
+assembled state is complete) and then the cycle deck (which continues after its last complete
+state). A state is complete when its `states/<stem>.row` file exists; that file is written last,
+after the restart, grain and contact files (lammps-inputs/record.lmp). summary.tsv is rebuilt from
+the row files, so a run killed at any moment loses only the state in progress, and never holds a
+row twice (doc/study.md).
+"""
+import math
+import os
+import re
+import shlex
+import subprocess
+import sys
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+SUMMARY_COLUMNS = ("series sample leg P kappa phi z zstar x0 Z2 M1 M2 wtilde meanN steps wall_s equilibrated "
+                   "state Z53 Z53t sliding P_eq7 E nu mu diameter density").split()
+
+# Table I: protocol of each assembled state and its pressure (physics.md section 4).
+PROTOCOL_PRESSURE = {"A": 1e4, "B": 1e3, "C": 1e4, "D": 1e3}
+
+STEM = re.compile(r"^(?P<series>.+)-(?P<sample>\d+)-(?P<index>\d+)-(?P<leg>assemble|up|down)$")
+
+
+class RunError(RuntimeError):
+    """A deck stopped with an error; the message is LAMMPS's own ERROR line."""
+
+
+def root_dir():
+    return os.environ.get("ISOPACK_ROOT") or os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def deck_dir():
+    return os.path.join(root_dir(), "lammps-inputs")
+
+
+def lmp_executable():
+    lmp = os.environ.get("ISOPACK_LMP")
+    if not lmp:
+        raise RunError("ISOPACK_LMP is not set: run through ./isopack (demo, study) or eval \"$(./isopack env)\"")
+    return lmp
+
+
+def mpi_prefix(ranks):
+    """mpirun in front of lmp for `ranks` > 1 (MPI_LAUNCHER overrides, e.g. 'srun -n')."""
+    if ranks <= 1:
+        return []
+    launcher = os.environ.get("MPI_LAUNCHER")
+    if launcher:
+        return shlex.split(launcher) + [str(ranks)]
+    extra = ["--allow-run-as-root"] if os.geteuid() == 0 else []
+    if ranks > (os.cpu_count() or 1) and not os.environ.get("SLURM_JOB_ID"):
+        extra.append("--oversubscribe")
+    return ["mpirun", "-np", str(ranks)] + extra + ["-x", "LAMMPS_PLUGIN_PATH", "-x", "LD_LIBRARY_PATH"]
+
+
+def deck_command(deck, variables, log_path, ranks=1):
+    command = mpi_prefix(ranks) + [lmp_executable(), "-in", os.path.join(deck_dir(), deck), "-log", log_path,
+                                   "-var", "deckdir", deck_dir()]
+    for name, value in variables.items():
+        command += ["-var", name, str(value)]
+    return command
+
+
+# ---------------------------------------------------------------- progress
+
+THERMO_FIELDS = ("step", "P", "phi", "z", "stress_error", "force", "energy", "settled")
+
+
+def parse_thermo(line):
+    """A progress line of system.lmp's thermo_style, as a dict, or None."""
+    parts = line.split()
+    if len(parts) != len(THERMO_FIELDS):
+        return None
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        return None
+    return dict(zip(THERMO_FIELDS, values))
+
+
+def describe_thermo(values):
+    return (f"step {int(values['step'])}: P {values['P']:.3g} Pa, phi {values['phi']:.5f}, z {values['z']:.2f}, "
+            f"far from equilibrium by: stress {values['stress_error']:.1e}, force {values['force']:.1e}, "
+            f"energy {values['energy']:.1e}")
+
+
+class Progress:
+    """Prints one line per event, prefixed by the job, from several threads."""
+
+    def __init__(self, stream=sys.stdout, quiet_thermo=False):
+        self.stream = stream
+        self.quiet_thermo = quiet_thermo
+        self.lock = threading.Lock()
+        self.start = time.time()
+
+    def say(self, job, text):
+        with self.lock:
+            elapsed = time.time() - self.start
+            self.stream.write(f"[{elapsed:7.0f} s] {job:>8}: {text}\n")
+            self.stream.flush()
+
+    def line(self, job, line):
+        """One line of LAMMPS's screen output."""
+        if line.startswith(("STATE ", "LEVEL ", "WARNING", "ERROR", "ASSEMBLED", "CYCLE DONE")):
+            self.say(job, line.strip())
+            return
+        values = parse_thermo(line)
+        if values is not None and not self.quiet_thermo:
+            self.say(job, describe_thermo(values))
+
+
+def run_deck(deck, variables, log_path, job_name, progress, ranks=1):
+    """Runs one deck to its end; raises RunError with LAMMPS's ERROR line if it fails."""
+    command = deck_command(deck, variables, log_path, ranks)
+    errors = []
+    with subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1) as proc:
+        for line in proc.stdout:
+            if line.startswith("ERROR"):
+                errors.append(line.strip())
+            progress.line(job_name, line)
+        proc.wait()
+    if proc.returncode != 0:
+        message = errors[-1] if errors else f"exit status {proc.returncode}"
+        raise RunError(f"{job_name}: {deck} failed: {message} (log: {log_path}; command: {shlex.join(command)})")
+
+
+# ---------------------------------------------------------------- summary.tsv
+
+def stem_key(stem):
+    match = STEM.match(stem)
+    if not match:
+        return (stem, 0, 0)
+    return (match["series"], int(match["sample"]), int(match["index"]))
+
+
+def read_rows(run_dir):
+    """Complete rows of states/*.row, in order (series, sample, state index)."""
+    states = os.path.join(run_dir, "states")
+    rows = []
+    if not os.path.isdir(states):
+        return rows
+    for name in os.listdir(states):
+        if not name.endswith(".row"):
+            continue
+        with open(os.path.join(states, name)) as handle:
+            text = handle.read()
+        fields = text.rstrip("\n").split("\t")
+        if not text.endswith("\n") or len(fields) != len(SUMMARY_COLUMNS):
+            continue    # a row being written: its state is not complete
+        rows.append(fields)
+    state_column = SUMMARY_COLUMNS.index("state")
+    rows.sort(key=lambda fields: stem_key(fields[state_column]))
+    return rows
+
+
+def rebuild_summary(run_dir):
+    """Writes summary.tsv from the row files (atomically); returns the number of rows."""
+    os.makedirs(os.path.join(run_dir, "states"), exist_ok=True)
+    rows = read_rows(run_dir)
+    path = os.path.join(run_dir, "summary.tsv")
+    temporary = path + ".tmp"
+    with open(temporary, "w") as handle:
+        handle.write("\t".join(SUMMARY_COLUMNS) + "\n")
+        for fields in rows:
+            handle.write("\t".join(fields) + "\n")
+    os.replace(temporary, path)
+    return len(rows)
+
+
+def read_summary(path):
+    """summary.tsv as a list of dicts (numbers converted where they parse)."""
+    with open(path) as handle:
+        header = handle.readline().rstrip("\n").split("\t")
+        table = []
+        for line in handle:
+            fields = line.rstrip("\n").split("\t")
+            if len(fields) != len(header):
+                continue
+            row = {}
+            for name, text in zip(header, fields):
+                try:
+                    row[name] = float(text) if name not in ("series", "leg", "state") else text
+                except ValueError:
+                    row[name] = text
+            table.append(row)
+    return table
+
+
+# ---------------------------------------------------------------- jobs
+
+@dataclass
+class Job:
+    """One sample of one series. `source` names the series whose assembled state it cycles (A0 and
+    the short A cycles start from A's), or None when it assembles its own."""
+    series: str
+    sample: int
+    protocol: str
+    n: int
+    seed: int
+    pmax: float = 1e8
+    mu: float = 0.3
+    source: str = None
+    extra: dict = field(default_factory=dict)    # more deck variables (both decks)
+    cycle: bool = True
+
+    @property
+    def name(self):
+        return f"{self.series}-{self.sample}"
+
+    @property
+    def pressure(self):
+        return float(self.extra.get("P0", PROTOCOL_PRESSURE[self.protocol]))
+
+    def assembled_stem(self, series=None):
+        return f"{series or self.series}-{self.sample}-00-assemble"
+
+
+def protocol_seed(protocol, sample):
+    """Independent gas for every protocol and sample (A0 and the short cycles share A's)."""
+    return 1000 * sample + "ABCD".index(protocol) + 1
+
+
+def run_job(job, run_dir, progress, ranks=1, common=None):
+    """Assembles (if needed) and cycles one job; both decks resume by themselves."""
+    states = os.path.join(run_dir, "states")
+    logs = os.path.join(run_dir, "logs")
+    os.makedirs(logs, exist_ok=True)
+    variables = {"dir": run_dir, "sample": job.sample, "summary": os.path.join(run_dir, "summary.tsv")}
+    variables.update(common or {})
+    variables.update(job.extra)
+    attempt = time.strftime("%Y%m%d-%H%M%S")
+    if job.source is None:
+        assemble = dict(variables, protocol=job.protocol, series=job.series, n=job.n, seed=job.seed)
+        if job.protocol == "C":
+            dense = os.path.join(states, job.assembled_stem("A") + ".restart")
+            if os.path.exists(os.path.join(states, job.assembled_stem("A") + ".row")):
+                assemble["dense"] = dense
+        run_deck("assemble.lmp", assemble, os.path.join(logs, f"{job.name}-assemble-{attempt}.log"), job.name,
+                 progress, ranks)
+        start = job.assembled_stem()
+    else:
+        start = job.assembled_stem(job.source)
+    if not job.cycle:
+        return
+    cycle = dict(variables, series=job.series, start=os.path.join(states, start + ".restart"),
+                 P0=f"{job.pressure:.10g}", Pmax=f"{job.pmax:.10g}", mu=job.mu)
+    run_deck("cycle.lmp", cycle, os.path.join(logs, f"{job.name}-cycle-{attempt}.log"), job.name, progress, ranks)
+
+
+def dependencies(job, jobs):
+    """Jobs that must finish first: the one that assembles this job's start state, and for C the
+    frictionless A state it is made from."""
+    names = []
+    if job.source is not None:
+        names.append(f"{job.source}-{job.sample}")
+    if job.protocol == "C" and job.source is None:
+        names.append(f"A-{job.sample}")
+    known = {j.name for j in jobs}
+    return [name for name in names if name in known]
+
+
+def run_jobs(jobs, run_dir, workers, progress, ranks=1, common=None):
+    """Runs the jobs, `workers` at a time, each after those it depends on; returns the failures."""
+    rebuild_summary(run_dir)
+    done = {job.name: threading.Event() for job in jobs}
+    failures = {}
+
+    def work(job):
+        for name in dependencies(job, jobs):
+            done[name].wait()
+            if name in failures:
+                failures[job.name] = f"not run: {name} failed"
+                done[job.name].set()
+                return
+        try:
+            progress.say(job.name, "started")
+            run_job(job, run_dir, progress, ranks, common)
+            progress.say(job.name, "finished")
+        except RunError as error:
+            failures[job.name] = str(error)
+            progress.say(job.name, f"FAILED: {error}")
+        finally:
+            done[job.name].set()
+
+    # a job waits inside its worker for its dependencies: order the queue so that those come first
+    ordered = sorted(jobs, key=lambda job: len(dependencies(job, jobs)))
+    with ThreadPoolExecutor(max_workers=max(1, workers)) as pool:
+        list(pool.map(work, ordered))
+    rebuild_summary(run_dir)
+    return failures
+
+
+def cycle_pressures(p0, pmax):
+    """The imposed pressures of a cycle, as cycle.lmp computes them."""
+    up = round(2.0 * math.log10(pmax / p0))
+    levels = [p0 * 10.0 ** (0.5 * k) for k in range(up + 1)]
+    return levels + levels[-2::-1]
