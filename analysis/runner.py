@@ -11,6 +11,7 @@ import math
 import os
 import re
 import shlex
+import shutil
 import subprocess
 import sys
 import threading
@@ -59,9 +60,21 @@ def mpi_prefix(ranks):
     return ["mpirun", "-np", str(ranks)] + extra + ["-x", "LAMMPS_PLUGIN_PATH", "-x", "LD_LIBRARY_PATH"]
 
 
-def deck_command(deck, variables, log_path, ranks=1):
-    command = mpi_prefix(ranks) + [lmp_executable(), "-in", os.path.join(deck_dir(), deck), "-log", log_path,
-                                   "-var", "deckdir", deck_dir()]
+def snapshot_decks(run_dir):
+    """A copy of lammps-inputs/*.lmp for this invocation: LAMMPS reads its input as it goes (and
+    again at every `jump SELF`), so a deck edited during a run must not reach the running ones."""
+    target = os.path.join(run_dir, "logs", "decks-" + time.strftime("%Y%m%d-%H%M%S"))
+    os.makedirs(target, exist_ok=True)
+    for name in os.listdir(deck_dir()):
+        if name.endswith(".lmp"):
+            shutil.copy2(os.path.join(deck_dir(), name), target)
+    return target
+
+
+def deck_command(deck, variables, log_path, ranks=1, decks=None):
+    decks = decks or deck_dir()
+    command = mpi_prefix(ranks) + [lmp_executable(), "-in", os.path.join(decks, deck), "-log", log_path,
+                                   "-var", "deckdir", decks]
     for name, value in variables.items():
         command += ["-var", name, str(value)]
     return command
@@ -115,9 +128,9 @@ class Progress:
             self.say(job, describe_thermo(values))
 
 
-def run_deck(deck, variables, log_path, job_name, progress, ranks=1):
+def run_deck(deck, variables, log_path, job_name, progress, ranks=1, decks=None):
     """Runs one deck to its end; raises RunError with LAMMPS's ERROR line if it fails."""
-    command = deck_command(deck, variables, log_path, ranks)
+    command = deck_command(deck, variables, log_path, ranks, decks)
     errors = []
     with subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1) as proc:
         for line in proc.stdout:
@@ -226,7 +239,7 @@ def protocol_seed(protocol, sample):
     return 1000 * sample + "ABCD".index(protocol) + 1
 
 
-def run_job(job, run_dir, progress, ranks=1, common=None):
+def run_job(job, run_dir, progress, ranks=1, common=None, decks=None):
     """Assembles (if needed) and cycles one job; both decks resume by themselves."""
     states = os.path.join(run_dir, "states")
     logs = os.path.join(run_dir, "logs")
@@ -242,7 +255,7 @@ def run_job(job, run_dir, progress, ranks=1, common=None):
             if os.path.exists(os.path.join(states, job.assembled_stem("A") + ".row")):
                 assemble["dense"] = dense
         run_deck("assemble.lmp", assemble, os.path.join(logs, f"{job.name}-assemble-{attempt}.log"), job.name,
-                 progress, ranks)
+                 progress, ranks, decks)
         start = job.assembled_stem()
     else:
         start = job.assembled_stem(job.source)
@@ -250,7 +263,7 @@ def run_job(job, run_dir, progress, ranks=1, common=None):
         return
     cycle = dict(variables, series=job.series, start=os.path.join(states, start + ".restart"),
                  P0=f"{job.pressure:.10g}", Pmax=f"{job.pmax:.10g}", mu=job.mu)
-    run_deck("cycle.lmp", cycle, os.path.join(logs, f"{job.name}-cycle-{attempt}.log"), job.name, progress, ranks)
+    run_deck("cycle.lmp", cycle, os.path.join(logs, f"{job.name}-cycle-{attempt}.log"), job.name, progress, ranks, decks)
 
 
 def dependencies(job, jobs):
@@ -268,6 +281,7 @@ def dependencies(job, jobs):
 def run_jobs(jobs, run_dir, workers, progress, ranks=1, common=None):
     """Runs the jobs, `workers` at a time, each after those it depends on; returns the failures."""
     rebuild_summary(run_dir)
+    decks = snapshot_decks(run_dir)
     done = {job.name: threading.Event() for job in jobs}
     failures = {}
 
@@ -280,7 +294,7 @@ def run_jobs(jobs, run_dir, workers, progress, ranks=1, common=None):
                 return
         try:
             progress.say(job.name, "started")
-            run_job(job, run_dir, progress, ranks, common)
+            run_job(job, run_dir, progress, ranks, common, decks)
             progress.say(job.name, "finished")
         except RunError as error:
             failures[job.name] = str(error)
@@ -301,3 +315,88 @@ def cycle_pressures(p0, pmax):
     up = round(2.0 * math.log10(pmax / p0))
     levels = [p0 * 10.0 ** (0.5 * k) for k in range(up + 1)]
     return levels + levels[-2::-1]
+
+
+# ---------------------------------------------------------------- comparison with paper II
+
+# Table I (physics.md section 4) and section III B, for the printed comparison; analysis/reference.py
+# holds the same numbers for the analysis package.
+PAPER_TABLE_I = {
+    "A": {"phi": 0.6370, "zstar": 6.074, "x0": 0.013, "Z2": 1.53, "M1": 0.0, "M2": 0.0},
+    "B": {"phi": 0.6271, "zstar": 5.80, "x0": 0.0195, "Z2": 1.52, "M1": 0.016, "M2": 0.018},
+    "C": {"phi": 0.635, "zstar": 4.56, "x0": 0.133, "Z2": 1.65, "M1": 0.135, "M2": 0.181},
+    "D": {"phi": 0.5923, "zstar": 4.546, "x0": 0.111, "Z2": 1.58, "M1": 0.160, "M2": 0.217},
+}
+PAPER_ZSTAR_AT_TOP = {"A": 7.3, "C": 7.3}
+PAPER_X0_AT_TOP = {"C": 0.0, "D": 0.0}
+PAPER_ZSTAR_AFTER = {"A": 4.8, "B": 4.5, "C": 4.6, "D": 4.6, "A0": 6.07}
+
+
+def mean_std(values):
+    values = [v for v in values if isinstance(v, float)]
+    if not values:
+        return float("nan"), float("nan"), 0
+    mean = sum(values) / len(values)
+    var = sum((v - mean) ** 2 for v in values) / (len(values) - 1) if len(values) > 1 else 0.0
+    return mean, math.sqrt(var), len(values)
+
+
+def _format(mean, std, count, digits):
+    if count == 0:
+        return "-"
+    return f"{mean:.{digits}f}" + (f" ± {std:.{digits}f}" if count > 1 else "")
+
+
+def comparison_with_paper(rows):
+    """Lines comparing a run's summary rows with Table I and section III B of paper II."""
+    series_names = sorted({row["series"] for row in rows}, key=lambda s: (len(s), s))
+    lines = ["Assembled states (mean ± sd over samples; paper II Table I in brackets):",
+             f"  {'series':6} {'n':>2} {'phi':>22} {'z*':>20} {'x0':>20} {'Z2':>14} {'M1':>14} {'M2':>14}"]
+    digits = {"phi": 4, "zstar": 3, "x0": 3, "Z2": 2, "M1": 3, "M2": 3}
+    for name in series_names:
+        assembled = [row for row in rows if row["series"] == name and row["leg"] == "assemble"]
+        if not assembled:
+            continue
+        paper = PAPER_TABLE_I.get(name) or PAPER_TABLE_I.get(name[:1], {})
+        cells = []
+        for key in ("phi", "zstar", "x0", "Z2", "M1", "M2"):
+            mean, std, count = mean_std([row[key] for row in assembled])
+            ref = f" [{paper[key]:.{digits[key]}f}]" if key in paper else ""
+            cells.append(_format(mean, std, count, digits[key]) + ref)
+        widths = (22, 20, 20, 14, 14, 14)
+        lines.append(f"  {name:6} {len(assembled):>2} " + " ".join(f"{c:>{w}}" for c, w in zip(cells, widths)))
+    lines.append("Along the cycle (paper II section III B in brackets):")
+    for name in series_names:
+        lines.extend(_cycle_lines(name, [row for row in rows if row["series"] == name]))
+    unconverged = [row["state"] for row in rows if row.get("equilibrated") != 1.0]
+    lines.append(f"States not equilibrated within the step limit: {', '.join(unconverged) if unconverged else 'none'}")
+    return lines
+
+
+def _cycle_lines(name, rows):
+    samples = sorted({int(row["sample"]) for row in rows})
+    top, after, dphi, x0_top = [], [], [], []
+    top_pressure = max((row["P"] for row in rows), default=None)
+    for sample in samples:
+        mine = [row for row in rows if int(row["sample"]) == sample]
+        start = [row for row in mine if row["leg"] == "assemble"]
+        end = [row for row in mine if row["leg"] == "down"]
+        peak = [row for row in mine if row["leg"] == "up" and row["P"] == top_pressure]
+        if peak:
+            top.append(peak[0]["zstar"])
+            x0_top.append(peak[0]["x0"])
+        if start and end and end[-1]["P"] == start[0]["P"]:
+            after.append(end[-1]["zstar"])
+            dphi.append(end[-1]["phi"] - start[0]["phi"])
+    if not (top or after):
+        return []
+    ref_top = PAPER_ZSTAR_AT_TOP.get(name)
+    ref_after = PAPER_ZSTAR_AFTER.get(name)
+    text = f"  {name:6} at {top_pressure:.3g} Pa: z* {_format(*mean_std(top), 3)}"
+    text += f" [{ref_top}]" if ref_top and top_pressure >= 1e8 else ""
+    text += f", x0 {_format(*mean_std(x0_top), 3)}" + (" [~0]" if name in PAPER_X0_AT_TOP and top_pressure >= 1e8 else "")
+    text += f"; after the cycle: z* {_format(*mean_std(after), 3)}" + (f" [{ref_after}]" if ref_after else "")
+    mean, std, count = mean_std(dphi)
+    text += f", phi change {mean:+.1e}" + (f" ± {std:.1e}" if count > 1 else "") if count else ""
+    text += " [|.| < 2e-4]" if name in ("A", "B", "C") else ""
+    return [text]

@@ -42,14 +42,6 @@ struct AffineStiffnessSums {
   }
 };
 
-// The Hertz law fitted to the contact virial: N = scale * sqrt(R*) h^{3/2} for every contact, with
-// scale = (4/3) E* = W / virial_weight, W = Omega (sigma^c_11 + sigma^c_22 + sigma^c_33).
-inline double fitted_hertz_scale(const AffineStiffnessSums &sums, double contact_pressure_trace, double volume)
-{
-  if (sums.virial_weight <= 0.0 || contact_pressure_trace <= 0.0) return 0.0;
-  return contact_pressure_trace * volume / sums.virial_weight;
-}
-
 // B_alpha = sum_beta C_alpha,beta with C = (1/Omega) sum K_N d^2 n_alpha^2 n_beta^2, the affine,
 // normal-only stiffness; contact_pressure_trace = sigma^c_11 + sigma^c_22 + sigma^c_33 = W/Omega.
 // Tensile or vanishing contact stress gives zero stiffness (a gas for the controller).

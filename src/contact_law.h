@@ -115,6 +115,9 @@ struct ContactForce {
   double normal_stiffness;     // K_N
   double tangential_stiffness; // K_T (eq. 2)
   bool sliding;                // Coulomb limit reached at this update
+  double dissipation_rate;     // power lost in the dashpot, alpha v_n^2, and by sliding, -T.v_t
+  double stiffness_loss;       // elastic energy |T|^2/(2K_T) lost, without work, as K_T changed (and
+                               // T was scaled down) at this update: >= 0 when rescale is on
 };
 
 inline double hertz_force(double effective_modulus, double effective_radius, double overlap)
@@ -194,11 +197,16 @@ inline ContactForce evaluate_contact(const ContactCoefficients &coeff, const Law
       : 0.0;
 
   Vec tangential = history.tangential_force;
+  force.stiffness_loss = 0.0;
   if (advance) {
     tangential = follow_contact(tangential, state.normal, dt * state.normal_spin);
     const double previous_stiffness = history.previous_tangential_stiffness;
+    const double carried_sq = dot(tangential, tangential);
     if (options.rescale && force.tangential_stiffness < previous_stiffness)
       tangential = (force.tangential_stiffness / previous_stiffness) * tangential;
+    if (carried_sq > 0.0 && previous_stiffness > 0.0)
+      force.stiffness_loss = (carried_sq * force.tangential_stiffness - dot(tangential, tangential) * previous_stiffness) /
+          (2.0 * force.tangential_stiffness * previous_stiffness);
     const Vec tangential_velocity = state.relative_velocity - normal_velocity * state.normal;
     tangential = tangential - (force.tangential_stiffness * dt) * tangential_velocity;
   } else {
@@ -211,6 +219,12 @@ inline ContactForce evaluate_contact(const ContactCoefficients &coeff, const Law
   force.sliding = magnitude_sq > limit * limit;
   if (force.sliding) tangential = (limit / std::sqrt(magnitude_sq)) * tangential;
   force.tangential_force = tangential;
+
+  force.dissipation_rate = -force.viscous_force * normal_velocity;
+  if (force.sliding) {
+    const double slip_power = -dot(tangential, state.relative_velocity);    // T is normal to n
+    force.dissipation_rate += slip_power > 0.0 ? slip_power : 0.0;
+  }
 
   if (advance) {
     history.tangential_force = tangential;

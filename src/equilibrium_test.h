@@ -69,14 +69,16 @@ inline EquilibriumReport assess_equilibrium(const PackingMeasurement &m, const E
   return report;
 }
 
-// Rattler spin (physics.md section 2, "A trap"): a grain without contact keeps its spin forever
-// since nothing exerts a torque on it. Its spin is released (set to zero) only when it is the last
-// obstacle to equilibrium: the force, moment and stress criteria hold, the kinetic energy does not,
-// and it would without the rotational energy of the contactless grains.
-inline bool release_rattler_spin(const EquilibriumReport &report, double energy_ratio_without_free_spin,
-                                 const EquilibriumTolerances &tol)
+// Free spin (physics.md section 2, "A trap"): a rattler keeps the spin it had in the gas forever,
+// since nothing exerts a torque on it, and so does a grain spinning about its contact normals, or
+// any grain of a frictionless packing. When the force, moment and stress criteria hold and the
+// translational kinetic energy alone meets the energy criterion, every remaining spin meets a
+// moment below eps_F a: it is spin that nothing opposes and that moves nothing. It is then
+// released (set to zero) -- only at that moment, never while the packing is out of equilibrium.
+inline bool release_free_spin(const EquilibriumReport &report, double translational_energy_ratio,
+                              const EquilibriumTolerances &tol)
 {
-  return report.static_criteria() && !report.energy_ok && energy_ratio_without_free_spin < tol.energy;
+  return report.static_criteria() && !report.energy_ok && translational_energy_ratio < tol.energy;
 }
 
 }    // namespace isopack

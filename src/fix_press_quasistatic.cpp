@@ -42,7 +42,7 @@ FixPressQuasistatic::FixPressQuasistatic(LAMMPS *lmp, int narg, char **arg) :
 {
   const std::string usage = "fix press/quasistatic: expected 'fix ID group press/quasistatic "
                             "iso P | x Px y Py z Pz [imax I] [relax c] [response c] [tolerance force eF stress eS energy eE] "
-                            "[rattlers release|keep]'";
+                            "[spin release|keep]'";
   imax.value = cell.imax;
   bool given[3] = {false, false, false};
   int iarg = 3;
@@ -82,11 +82,11 @@ FixPressQuasistatic::FixPressQuasistatic(LAMMPS *lmp, int narg, char **arg) :
       if (cell.response <= 0.0)
         error->all(FLERR, "fix press/quasistatic: response must be a number > 0, got {}", arg[iarg + 1]);
       iarg += 2;
-    } else if (key == "rattlers") {
+    } else if (key == "spin") {
       need(1);
       const std::string value = arg[iarg + 1];
       if (value != "release" && value != "keep")
-        error->all(FLERR, "fix press/quasistatic: rattlers expects 'release' or 'keep', got '{}'", value);
+        error->all(FLERR, "fix press/quasistatic: spin expects 'release' or 'keep', got '{}'", value);
       release_spin = value == "release";
       iarg += 2;
     } else if (key == "tolerance") {
@@ -225,7 +225,7 @@ void FixPressQuasistatic::init()
   pressure = modify->get_compute_by_id(id_press);
   if (!pressure) error->all(FLERR, "fix press/quasistatic: its pressure compute {} is missing", id_press);
 
-  // a full list: every owned grain sees all its contacts, ghosts included (rattler detection)
+  // a full list: every pair on the ranks of both grains, whatever newton is (weight 1/2)
   neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_SIZE);
 }
 
@@ -330,13 +330,13 @@ void FixPressQuasistatic::measure()
   measure_contacts();
   measure_solid_fraction();
 
-  double energy_without_free_spin = 0.0, rotational_energy = 0.0;
-  isopack::PackingMeasurement grains = measure_grains(energy_without_free_spin, rotational_energy);
+  double translational_energy = 0.0, rotational_energy = 0.0;
+  isopack::PackingMeasurement grains = measure_grains(translational_energy, rotational_energy);
   report = isopack::assess_equilibrium(grains, tolerances);
   const double energy_unit = mean_target() / force->nktv2p * std::pow(mean_diameter, 3);
   if (release_spin &&
-      isopack::release_rattler_spin(report, energy_without_free_spin / grain_count / energy_unit, tolerances)) {
-    const double released = release_free_spin();
+      isopack::release_free_spin(report, translational_energy / grain_count / energy_unit, tolerances)) {
+    const double released = release_spin_of_group();
     grains.kinetic_energy_per_grain -= released / grain_count;
     rotational_energy -= released;
     report = isopack::assess_equilibrium(grains, tolerances);
@@ -376,16 +376,13 @@ void FixPressQuasistatic::measure_stress()
   }
 }
 
-// Affine stiffness of the contact network (cell_controller.h) from the overlapping pairs, and the
-// rattlers: grains without a force-carrying contact (Hertz force, fitted to the virial, below
-// eps_F = tol_F P a^2, physics.md section 3).
+// Affine stiffness of the contact network (cell_controller.h) from the overlapping pairs.
 void FixPressQuasistatic::measure_contacts()
 {
   isopack::AffineStiffnessSums sums;
   double **x = atom->x;
   double *radius = atom->radius;
   const int nlocal = atom->nlocal;
-  strongest_contact.assign(nlocal, 0.0);
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int *neighbours = list->firstneigh[i];
@@ -400,7 +397,6 @@ void FixPressQuasistatic::measure_contacts()
       const double overlap = radius_sum - distance;
       const double effective_radius = radius[i] * radius[j] / radius_sum;
       sums.add_contact(overlap, distance, normal, effective_radius, 0.5);    // each pair twice in a full list
-      strongest_contact[i] = std::max(strongest_contact[i], std::sqrt(effective_radius) * std::pow(overlap, 1.5));
     }
   }
   isopack::AffineStiffnessSums global;
@@ -410,10 +406,6 @@ void FixPressQuasistatic::measure_contacts()
   const double trace = contact_stress[0] + contact_stress[1] + contact_stress[2];
   isopack::affine_stiffness(global, trace, stiffness);
   coordination = 2.0 * global.contacts / static_cast<double>(atom->natoms);
-
-  const double volume = domain->xprd * domain->yprd * domain->zprd;
-  const double scale = isopack::fitted_hertz_scale(global, trace / force->nktv2p, volume);
-  for (auto &value : strongest_contact) value *= scale;    // now a force
 }
 
 void FixPressQuasistatic::measure_solid_fraction()
@@ -426,18 +418,13 @@ void FixPressQuasistatic::measure_solid_fraction()
   solid_fraction = 4.0 * MathConst::MY_PI / 3.0 * total / (domain->xprd * domain->yprd * domain->zprd);
 }
 
-bool FixPressQuasistatic::rattler(int i) const
-{
-  const double force_threshold = tolerances.force * mean_target() / force->nktv2p * mean_diameter * mean_diameter;
-  return strongest_contact[i] < force_threshold;
-}
-
-isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &energy_without_free_spin,
+isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &translational_energy,
                                                                 double &rotational_energy)
 {
   double **f = atom->f, **torque = atom->torque, **v = atom->v, **omega = atom->omega;
   double local_max[2] = {0.0, 0.0};
-  double local_energy[3] = {0.0, 0.0, 0.0};    // translational, rotational, rotational of rattlers
+  // translational, rotational, momentum (3), mass
+  double local_sums[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
     const double mass = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
@@ -449,14 +436,19 @@ isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &energy_w
     const double translational = 0.5 * mass * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
     const double rotational =
         0.5 * inertia * (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2]);
-    local_energy[0] += translational;
-    local_energy[1] += rotational;
-    if (rattler(i)) local_energy[2] += rotational;
+    local_sums[0] += translational;
+    local_sums[1] += rotational;
+    for (int k = 0; k < 3; k++) local_sums[2 + k] += mass * v[i][k];
+    local_sums[5] += mass;
   }
-  double global_max[2], energy[3];
+  double global_max[2], sums[6];
   MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
-  MPI_Allreduce(local_energy, energy, 3, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(local_sums, sums, 6, MPI_DOUBLE, MPI_SUM, world);
   const double mvv2e = force->mvv2e;
+  // A uniform translation of the periodic packing is no departure from equilibrium, and it never
+  // decays (momentum is conserved): the energy is that of the motion relative to the centre of mass.
+  const double momentum_sq = sums[2] * sums[2] + sums[3] * sums[3] + sums[4] * sums[4];
+  const double energy[2] = {std::max(sums[0] - 0.5 * momentum_sq / sums[5], 0.0), sums[1]};
 
   isopack::PackingMeasurement m;
   m.max_force = global_max[0];
@@ -472,18 +464,18 @@ isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &energy_w
     m.stress[k] /= force->nktv2p;
     m.target[k] /= force->nktv2p;
   }
-  energy_without_free_spin = (energy[0] + energy[1] - energy[2]) * mvv2e;
+  translational_energy = energy[0] * mvv2e;
   rotational_energy = energy[1] * mvv2e;
   return m;
 }
 
-// Sets the spin of rattlers to zero; returns the rotational energy removed (all ranks).
-double FixPressQuasistatic::release_free_spin()
+// Sets the spin of the group's grains to zero; returns the rotational energy removed (all ranks).
+double FixPressQuasistatic::release_spin_of_group()
 {
   double **omega = atom->omega;
   double local = 0.0;
   for (int i = 0; i < atom->nlocal; i++) {
-    if (!(atom->mask[i] & groupbit) || !rattler(i)) continue;
+    if (!(atom->mask[i] & groupbit)) continue;
     const double mass = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
     const double inertia = SPHERE_INERTIA * mass * atom->radius[i] * atom->radius[i];
     local += 0.5 * inertia * (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2]);

@@ -53,7 +53,7 @@ class FixPressQuasistatic : public Fix {
   Setting imax;          // I_max
   isopack::CellParameters cell;
   isopack::EquilibriumTolerances tolerances;
-  bool release_spin;     // rattler spin treatment (equilibrium_test.h)
+  bool release_spin;     // free-spin treatment (equilibrium_test.h)
 
   std::string id_press;
   class Compute *pressure;
@@ -78,7 +78,6 @@ class FixPressQuasistatic : public Fix {
   isopack::EquilibriumReport report;
   isopack::NetworkWatch network;
   bigint spin_releases;
-  std::vector<double> strongest_contact;    // per owned grain: its largest Hertz force
   bigint network_losses;
 
   void parse_setting(Setting &setting, const char *arg, const char *keyword);
@@ -91,9 +90,8 @@ class FixPressQuasistatic : public Fix {
   void keep_for_control();
   void measure_stress();
   void measure_contacts();
-  bool rattler(int i) const;
-  isopack::PackingMeasurement measure_grains(double &energy_without_free_spin, double &rotational_energy);
-  double release_free_spin();
+  isopack::PackingMeasurement measure_grains(double &translational_energy, double &rotational_energy);
+  double release_spin_of_group();
   void measure_solid_fraction();
   void remap_cell(const double new_length[3]);
   void publish_box_rate();

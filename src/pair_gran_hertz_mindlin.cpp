@@ -36,14 +36,16 @@ static const char COEFF_USAGE[] = "pair_coeff I J E nu mu zeta";
 PairGranHertzMindlin::PairGranHertzMindlin(LAMMPS *lmp) :
     Pair(lmp), affine_flag(1), youngs_pair(nullptr), poisson_pair(nullptr), mu_pair(nullptr),
     zeta_pair(nullptr), contact_coeffs(nullptr), dt(0.0), maxrad(nullptr), fix_history(nullptr),
-    record_contacts(false), records_timestep(-1)
+    local_dissipation(0.0), record_contacts(false), records_timestep(-1)
 {
   single_enable = 0;
   restartinfo = 1;
   finitecutflag = 1;
   centroidstressflag = CENTROID_NOTAVAIL;
-  // T changes sign when i and j swap, the previous overlap does not.
+  // T changes sign when i and j swap, the previous stiffness does not.
   nondefault_history_transfer = 1;
+  nextra = 1;    // pvector[0]: dissipated energy, for compute pair
+  pvector = new double[nextra]();
   // Placeholder, replaced by FixNeighHistory in init_style(), so that the history fix keeps the
   // position of the pair_style command in the fix list.
   modify->add_fix(std::string(HISTORY_DUMMY_ID) + " all DUMMY");
@@ -52,6 +54,7 @@ PairGranHertzMindlin::PairGranHertzMindlin(LAMMPS *lmp) :
 PairGranHertzMindlin::~PairGranHertzMindlin()
 {
   if (copymode) return;
+  delete[] pvector;
   if (modify->get_fix_by_id(HISTORY_FIX_ID)) modify->delete_fix(HISTORY_FIX_ID);
   if (modify->get_fix_by_id(HISTORY_DUMMY_ID)) modify->delete_fix(HISTORY_DUMMY_ID);
   if (allocated) {
@@ -334,16 +337,20 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
         torque[j][2] += loads.torque_on_j.z;
       }
 
+      const bool counted = newton_pair || j < nlocal || tag[i] < tag[j];
+      if (advance && counted) local_dissipation += contact.dissipation_rate * dt + contact.stiffness_loss;
+
       const double energy = eflag || record_contacts ? isopack::contact_energy(contact, state.overlap) : 0.0;
       if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, total.x, total.y, total.z, delx, dely, delz);
-      if (record_contacts) record_contact(i, j, tag, nlocal, newton_pair, state, contact, energy);
+      if (record_contacts) record_contact(i, j, tag, counted, state, contact, energy);
     }
   }
 
+  pvector[0] = local_dissipation;
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
-void PairGranHertzMindlin::record_contact(int i, int j, const tagint *tag, int nlocal, int newton_pair,
+void PairGranHertzMindlin::record_contact(int i, int j, const tagint *tag, bool counted,
                                           const ContactState &state, const isopack::ContactForce &contact,
                                           double energy)
 {
@@ -365,7 +372,7 @@ void PairGranHertzMindlin::record_contact(int i, int j, const tagint *tag, int n
   record.energy = energy;
   record.sliding = contact.sliding;
   // With newton off a contact with a ghost j is seen by the owners of both atoms.
-  record.counted = newton_pair || j < nlocal || tag[i] < tag[j];
+  record.counted = counted;
   records.push_back(record);
 }
 
@@ -427,6 +434,20 @@ void PairGranHertzMindlin::read_restart_settings(FILE *fp)
   options.coulomb_total = flags[0] != 0;
   options.rescale = flags[1] != 0;
   affine_flag = flags[2];
+}
+
+double PairGranHertzMindlin::dissipated_energy() const
+{
+  double total = 0.0;
+  MPI_Allreduce(&local_dissipation, &total, 1, MPI_DOUBLE, MPI_SUM, world);
+  return total;
+}
+
+void *PairGranHertzMindlin::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "dissipated_energy") == 0) return &local_dissipation;
+  return nullptr;
 }
 
 double PairGranHertzMindlin::memory_usage()

@@ -40,6 +40,7 @@ class PairGranHertzMindlin : public Pair {
   void reset_dt() override;
   void transfer_history(double *, double *, int, int) override;
   double memory_usage() override;
+  void *extract(const char *, int &) override;
 
   // ---- measurement interface (compute packing, compute contact/local) ----
   // A compute calls this in its init(); from then on every force evaluation records its contacts.
@@ -53,6 +54,10 @@ class PairGranHertzMindlin : public Pair {
   double youngs_modulus(int type) const { return youngs_pair[type][type]; }
   double poisson_ratio(int type) const { return poisson_pair[type][type]; }
   const isopack::LawOptions &law_options() const { return options; }
+  // Energy lost in the dashpots and by sliding since the style was created, summed over all ranks
+  // (collective call). It closes the energy balance: E(t) + dissipated = E(0). Also available as
+  // `compute ID all pair gran/hertz/mindlin` (c_ID[1]) and extract("dissipated_energy") (this rank).
+  double dissipated_energy() const;
 
   static constexpr int HISTORY_SIZE = isopack::TangentialHistory::size;
 
@@ -68,6 +73,7 @@ class PairGranHertzMindlin : public Pair {
   double *maxrad;    // largest radius of each type, for the cutoff
   FixNeighHistory *fix_history;
 
+  double local_dissipation;    // this rank's share, each contact counted once
   bool record_contacts;
   std::vector<isopack::ContactRecord> records;
   bigint records_timestep;
@@ -75,7 +81,7 @@ class PairGranHertzMindlin : public Pair {
   void allocate();
   void mix_coefficients(int i, int j);
   void affine_gradient(double *gradient) const;
-  void record_contact(int i, int j, const tagint *tag, int nlocal, int newton_pair,
+  void record_contact(int i, int j, const tagint *tag, bool counted,
                       const isopack::ContactState &state, const isopack::ContactForce &contact, double energy);
 };
 

@@ -158,14 +158,13 @@ void write_gas(const std::string &path, int n, double phi, unsigned seed)
   MPI_Barrier(MPI_COMM_WORLD);
 }
 
-// The gas, compressed with the fix towards 10 kPa; imax is large while the packing is loose.
+// The gas, compressed with the fix towards 10 kPa. imax bounds the rate while the packing is loose;
+// once it jams the stiffness of the contacts sets the rate (cell_controller.h).
 constexpr double GAS_PRESSURE = 1e4;
-void compress_gas(LammpsSession &s, const std::string &data, double mu, const std::string &newton = "on")
+void compress_gas(LammpsSession &s, const std::string &data, double mu, double imax, const std::string &newton = "on")
 {
   s.commands(header(newton) + "read_data " + data + "\n" + material(mu) + grains(0.08 * contact_time(GAS_PRESSURE)) +
-             "variable imax equal ternary(f_cell[12]<0.55,2e-2,1e-3)\n"
-             "fix cell all press/quasistatic iso " + num(GAS_PRESSURE) + " imax v_imax\n"
-             "thermo 1000\nthermo_style custom step f_cell f_cell[1] f_cell[12]\n");
+             "fix cell all press/quasistatic iso " + num(GAS_PRESSURE) + " imax " + num(imax) + "\n");
 }
 
 // Per-atom positions and spins by ID, and the box, for comparisons.
@@ -350,8 +349,17 @@ TEST(PressQuasistatic, EachCriterionAloneKeepsScalarAtZero)
         "unfix spin\nset atom 14 omega 0 0 0", 1);
   // a stress off target by 3e-4
   check("variable P equal " + num(pressure * (1 + 3e-4)), "variable P equal " + num(pressure), 2);
-  // kinetic energy: the whole crystal translates (no relative motion, so no contact force)
-  check("velocity all set 3e-3 0 0 units box", "velocity all set 0 0 0 units box", 3);
+  // kinetic energy: layers z = 0 and z = s slide along x in opposite directions: every relative
+  // velocity is tangential, and frictionless contacts exert no force (a uniform translation would
+  // not do: the energy is counted relative to the centre of mass)
+  s.commands("region layer0 block INF INF INF INF -1e-4 5e-4 units box\ngroup layer0 region layer0\n"
+             "region layer1 block INF INF INF INF 5e-4 1.5e-3 units box\ngroup layer1 region layer1\n");
+  check("velocity layer0 set 3e-3 0 0 units box\nvelocity layer1 set -3e-3 0 0 units box",
+        "velocity all set 0 0 0 units box", 3);
+  // a uniform translation is no departure from equilibrium
+  s.commands("velocity all set 3e-3 0 0 units box\nfix cell all press/quasistatic iso v_P\nrun 0 post no");
+  EXPECT_EQ(s.equal("f_cell"), 1.0);
+  EXPECT_LT(entry(s, ENERGY), 1e-12);
 }
 
 TEST(PressQuasistatic, RattlerSpinIsReleasedOnlyWhenItIsTheLastObstacle)
@@ -364,7 +372,7 @@ TEST(PressQuasistatic, RattlerSpinIsReleasedOnlyWhenItIsTheLastObstacle)
                "set type 2 diameter 5e-4\nset type 2 density 2500\nset type 2 omega 0 0 1000\n");
     const double pressure = 1e4;
     s.commands(material(0.3) + grains(0.05 * contact_time(pressure)) + "fix cell all press/quasistatic iso " +
-               num(pressure) + " rattlers " + treatment);
+               num(pressure) + " spin " + treatment);
     run_to_equilibrium(s, 4000);
     const auto omega = s.gather_vec3("omega");
     if (treatment == "keep") {
@@ -397,7 +405,7 @@ TEST(PressQuasistatic, DisorderedPackingsReachEquilibriumAtTenKilopascals)
   };
   for (const Case c : {Case{0.3, 0.56, 0.61}, Case{0.0, 0.625, 0.645}}) {
     LammpsSession s;
-    compress_gas(s, data, c.mu);
+    compress_gas(s, data, c.mu, 0.1);
     run_to_equilibrium(s, 600000);
     ASSERT_EQ(s.equal("f_cell"), 1.0) << "mu = " << c.mu;
     EXPECT_GT(entry(s, PHI), c.phi_low) << "mu = " << c.mu;
@@ -440,10 +448,11 @@ std::string dense_packing()
   static std::string path;
   if (!path.empty()) return path;
   const std::string gas = isopack_test::temp_path("dense-gas.data");
-  write_gas(gas, 120, 0.3, 77);
+  write_gas(gas, 120, 0.35, 77);
   LammpsSession s;
-  compress_gas(s, gas, 0.3);
-  run_to_equilibrium(s, 400000);
+  compress_gas(s, gas, 0.3, 0.3);
+  s.command("run 40000");
+  EXPECT_GT(entry(s, COORDINATION), 3.5) << "not jammed";
   const std::string dense = isopack_test::temp_path("dense.data");
   s.command("write_data " + dense);
   path = dense;
@@ -601,7 +610,7 @@ TEST(PressQuasistatic, BadInputIsAClearError)
   EXPECT_NE(message(ok, fix + "iso 1e4 imax 0").find("imax expects a number > 0"), std::string::npos);
   EXPECT_NE(message(ok, fix + "iso 1e4 damping 3").find("unknown keyword 'damping'"), std::string::npos);
   EXPECT_NE(message(ok, fix + "iso 1e4 tolerance speed 3").find("tolerance expects"), std::string::npos);
-  EXPECT_NE(message(ok, fix + "iso 1e4 rattlers freeze").find("'release' or 'keep'"), std::string::npos);
+  EXPECT_NE(message(ok, fix + "iso 1e4 spin freeze").find("'release' or 'keep'"), std::string::npos);
   EXPECT_NE(message(ok, fix + "iso").find("needs 1 value"), std::string::npos);
 
   const std::string walls = "units si\natom_style sphere\nboundary p p f\ncomm_modify vel yes\n" + box;

@@ -102,20 +102,20 @@ TEST(EquilibriumTest, TolerancesAreParameters)
   EXPECT_TRUE(assess_equilibrium(m, loose).equilibrium());
 }
 
-TEST(EquilibriumTest, RattlerSpinIsReleasedOnlyWhenItIsTheLastObstacle)
+TEST(EquilibriumTest, FreeSpinIsReleasedOnlyWhenItIsTheLastObstacle)
 {
   const EquilibriumTolerances tol;
   auto spinning = at_rest();
   spinning.kinetic_energy_per_grain = 4e-6 * ENERGY_UNIT;    // the trap of physics.md: rattler spin
   const auto report = assess_equilibrium(spinning, tol);
   ASSERT_FALSE(report.energy_ok);
-  EXPECT_TRUE(release_rattler_spin(report, 5e-8, tol));
-  // not when the rest of the energy is still too high
-  EXPECT_FALSE(release_rattler_spin(report, 2e-7, tol));
+  EXPECT_TRUE(release_free_spin(report, 5e-8, tol));
+  // not when the translational energy is still too high
+  EXPECT_FALSE(release_free_spin(report, 2e-7, tol));
   // not while forces are out of balance
   auto moving = spinning;
   moving.max_force = 1e-3 * FORCE_UNIT;
-  EXPECT_FALSE(release_rattler_spin(assess_equilibrium(moving, tol), 5e-8, tol));
+  EXPECT_FALSE(release_free_spin(assess_equilibrium(moving, tol), 5e-8, tol));
   // not when nothing is needed
-  EXPECT_FALSE(release_rattler_spin(assess_equilibrium(at_rest(), tol), 5e-9, tol));
+  EXPECT_FALSE(release_free_spin(assess_equilibrium(at_rest(), tol), 5e-9, tol));
 }

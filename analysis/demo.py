@@ -1,0 +1,67 @@
+"""./isopack demo: the main job, a small version of paper II's study (doc/study.md).
+
+Series A (frictionless assembling, 10 kPa) and D (direct compression with mu = 0.3, 1 kPa) of one
+sample each, cycled to Pmax and back, both at once on one rank each, under results/demo/. Shows
+progress while it runs, writes results/demo/summary.tsv, runs the analysis (report, tables,
+figures) and prints a comparison with Table I. Run it again after an interruption: it continues
+from the last complete state.
+"""
+import argparse
+import os
+import subprocess
+import sys
+
+from . import runner
+
+
+def parse(argv):
+    parser = argparse.ArgumentParser(prog="isopack demo", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out", default=os.path.join(runner.root_dir(), "results", "demo"), help="run directory")
+    parser.add_argument("--n", type=int, default=500, help="beads per sample (default 500)")
+    parser.add_argument("--series", nargs="+", default=["A", "D"], choices=["A", "B", "C", "D", "A0"])
+    parser.add_argument("--pmax", type=float, default=1e8, help="top of the cycle, Pa (default 1e8)")
+    parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="samples run at once")
+    parser.add_argument("--quiet", action="store_true", help="report states only, not every progress line")
+    return parser.parse_args(argv)
+
+
+def demo_jobs(series, n, pmax):
+    jobs = []
+    for name in series:
+        protocol = "A" if name == "A0" else name
+        jobs.append(runner.Job(series=name, sample=1, protocol=protocol, n=n, seed=runner.protocol_seed(protocol, 1),
+                               pmax=pmax, mu=0.0 if name == "A0" else 0.3, source="A" if name == "A0" else None))
+    return jobs
+
+
+def run_analysis(run_dir):
+    """The analysis package's command line on the run (analysis/cli.py), if it is there."""
+    if not os.path.exists(os.path.join(os.path.dirname(__file__), "cli.py")):
+        print("demo: the analysis package is not installed yet; skipping report and figures")
+        return
+    result = subprocess.run([sys.executable, "-m", "analysis", run_dir], cwd=runner.root_dir())
+    if result.returncode != 0:
+        print(f"demo: the analysis stopped with status {result.returncode} (the summary is complete)")
+
+
+def main(argv=None):
+    args = parse(sys.argv[1:] if argv is None else argv)
+    jobs = demo_jobs(args.series, args.n, args.pmax)
+    print(f"demo: series {' '.join(args.series)}, {args.n} beads, 1 sample each, cycle to {args.pmax:.3g} Pa and "
+          f"back, {args.jobs} at once, into {args.out}")
+    print("demo: each line gives the state being reached and how far it is from equilibrium (tolerances: "
+          "stress 1e-4, force 1e-4, energy 1e-7); it resumes where it stopped if run again")
+    os.makedirs(args.out, exist_ok=True)
+    progress = runner.Progress(quiet_thermo=args.quiet)
+    failures = runner.run_jobs(jobs, args.out, args.jobs, progress, common={"thermo_every": 20000})
+    rows = runner.read_summary(os.path.join(args.out, "summary.tsv"))
+    print(f"demo: {len(rows)} states in {os.path.join(args.out, 'summary.tsv')}")
+    run_analysis(args.out)
+    print("\n".join(runner.comparison_with_paper(rows)))
+    for name, message in failures.items():
+        print(f"demo: {name} failed: {message}", file=sys.stderr)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

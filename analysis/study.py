@@ -1,0 +1,84 @@
+"""./isopack study: the paper-size campaign of paper II (doc/study.md).
+
+Series A, B, C, D (5 samples of 4000 beads each, assembled by their protocols and cycled to
+100 MPa and back with mu = 0.3), A0 (A's states cycled with mu = 0) and the shorter A cycles
+(A1M to 1 MPa, A3M to 3.16 MPa), run as independent LAMMPS processes, `--jobs` at a time,
+each on `--ranks` MPI ranks. Resumable: run the same command again after an interruption.
+"""
+import argparse
+import os
+import sys
+
+from . import runner
+
+# series: (protocol, friction of the cycle, top of the cycle in Pa, series whose assembled state it cycles)
+SERIES = {
+    "A": ("A", 0.3, 1e8, None),
+    "B": ("B", 0.3, 1e8, None),
+    "C": ("C", 0.3, 1e8, None),
+    "D": ("D", 0.3, 1e8, None),
+    "A0": ("A", 0.0, 1e8, "A"),
+    "A1M": ("A", 0.3, 1e6, "A"),
+    "A3M": ("A", 0.3, 10 ** 6.5, "A"),
+}
+
+
+def parse(argv):
+    parser = argparse.ArgumentParser(prog="isopack study", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out", default=os.path.join(runner.root_dir(), "results", "study"), help="run directory")
+    parser.add_argument("--n", type=int, default=4000, help="beads per sample (paper: 4000)")
+    parser.add_argument("--samples", type=int, default=5, help="samples per series (paper: 5)")
+    parser.add_argument("--series", nargs="+", default=list(SERIES), choices=list(SERIES))
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="samples run at once")
+    parser.add_argument("--ranks", type=int, default=1, help="MPI ranks of each sample's LAMMPS")
+    parser.add_argument("--pmax", type=float, help="top of the A-D and A0 cycles, Pa (default 1e8)")
+    parser.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
+                        help="a deck variable for every job (doc/study.md), e.g. --var zeta 0.3")
+    parser.add_argument("--dry-run", action="store_true", help="list the jobs and their commands, run nothing")
+    parser.add_argument("--quiet", action="store_true", help="report states only, not every progress line")
+    return parser.parse_args(argv)
+
+
+def study_jobs(series_names, samples, n, pmax=None):
+    jobs = []
+    for name in series_names:
+        protocol, mu, top, source = SERIES[name]
+        if pmax is not None and top == 1e8:
+            top = pmax
+        for sample in range(1, samples + 1):
+            jobs.append(runner.Job(series=name, sample=sample, protocol=protocol, n=n,
+                                   seed=runner.protocol_seed(protocol, sample), pmax=top, mu=mu, source=source))
+    return jobs
+
+
+def main(argv=None):
+    args = parse(sys.argv[1:] if argv is None else argv)
+    jobs = study_jobs(args.series, args.samples, args.n, args.pmax)
+    missing = sorted({job.source for job in jobs if job.source and job.source not in args.series})
+    if missing:
+        print(f"study: series {' '.join(missing)} are not selected: their assembled states must already be in "
+              f"{args.out}/states", file=sys.stderr)
+    common = dict(args.var)
+    common.setdefault("thermo_every", 50000)
+    if args.dry_run:
+        for job in jobs:
+            deps = runner.dependencies(job, jobs)
+            print(f"{job.name}: protocol {job.protocol}, n {job.n}, seed {job.seed}, mu {job.mu}, Pmax {job.pmax:.3g}"
+                  + (f", starts from {job.source}-{job.sample}" if job.source else "")
+                  + (f", after {' '.join(deps)}" if deps else ""))
+        return 0
+    print(f"study: {len(jobs)} jobs ({' '.join(args.series)} x {args.samples} samples of {args.n} beads), "
+          f"{args.jobs} at once on {args.ranks} rank(s) each, into {args.out}")
+    os.makedirs(args.out, exist_ok=True)
+    failures = runner.run_jobs(jobs, args.out, args.jobs, runner.Progress(quiet_thermo=args.quiet), args.ranks,
+                               common)
+    rows = runner.read_summary(os.path.join(args.out, "summary.tsv"))
+    print(f"study: {len(rows)} states in {os.path.join(args.out, 'summary.tsv')}")
+    print("\n".join(runner.comparison_with_paper(rows)))
+    for name, message in failures.items():
+        print(f"study: {name} failed: {message}", file=sys.stderr)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Speed of pair gran/hertz/mindlin against LAMMPS's pair granular (same elastic law) and
+# pair gran/hertz/history, on one dense 4000-bead packing, with 1 and 2 MPI ranks (issue 3).
+# usage: bench/bench_pair.sh [steps per run, default 10000] [repeats, default 3]
+# Environment: ISOPACK_BUILD_DIR (default ./build), BENCH_RANKS (default "1 2").
+# The packing is made once and cached in $ISOPACK_BUILD_DIR/bench-pair/packing.data; logs of the
+# timed runs go to $ISOPACK_BUILD_DIR/bench-pair/logs/. Prints ns per atom-step and the ratios.
+set -euo pipefail
+HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+ROOT=$(cd "$HERE/.." && pwd)
+STEPS=${1:-10000}
+REPEATS=${2:-3}
+RANKS=${BENCH_RANKS:-1 2}
+export ISOPACK_BUILD_DIR=${ISOPACK_BUILD_DIR:-$ROOT/build}
+OUT=$ISOPACK_BUILD_DIR/bench-pair
+DECKS=$HERE/pair
+PYTHON=/usr/bin/python3
+
+eval "$("$ROOT/isopack" env)"
+mpi=(mpirun -x LAMMPS_PLUGIN_PATH -x LD_LIBRARY_PATH)
+[ "$(id -u)" -eq 0 ] && mpi+=(--allow-run-as-root)
+lmp_np() {    # lmp_np N ARGS...
+  local np=$1
+  shift
+  if [ "$np" -eq 1 ]; then "$ISOPACK_LMP" "$@"; else "${mpi[@]}" -np "$np" "$ISOPACK_LMP" "$@"; fi
+}
+
+mkdir -p "$OUT/logs"
+if [ ! -f "$OUT/packing.data" ]; then
+  echo "making the packing (once, about 2 minutes): $OUT/packing.data"
+  (cd "$OUT" && lmp_np 2 -in "$DECKS/make_packing.lmp" -var out packing.data.tmp -log make_packing.log \
+    -screen none)
+  mv "$OUT/packing.data.tmp" "$OUT/packing.data"
+fi
+
+declare -A coeff
+while IFS='=' read -r name value; do coeff[$name]=$value; done \
+  < <("$PYTHON" "$DECKS/bench_pair.py" coefficients "$OUT/packing.data")
+echo "packing: ${coeff[natoms]} beads, phi = ${coeff[phi]}, z = ${coeff[coordination]}," \
+  "mean overlap / d = ${coeff[mean_overlap_over_d]}"
+echo "ours: E = ${coeff[youngs]} nu = ${coeff[poisson]} mu = ${coeff[mu]} zeta = ${coeff[zeta]};" \
+  "granular: tsuji restitution e = ${coeff[restitution]};" \
+  "gran/hertz/history: kn = ${coeff[kn]} kt = ${coeff[kt]} gamman = ${coeff[gamman]} gammat = 0"
+
+rm -f "$OUT"/logs/*.log
+vars=(-var data "$OUT/packing.data" -var steps "$STEPS")
+for name in youngs poisson mu zeta restitution kn kt gamman; do vars+=(-var "$name" "${coeff[$name]}"); done
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+for repeat in $(seq 1 "$REPEATS"); do
+  for np in $RANKS; do
+    # Styles interleaved, so that a burst of load from elsewhere hits all of them alike.
+    for style in mindlin granular history; do
+      (cd "$OUT" && lmp_np "$np" -in "$DECKS/run_pair.lmp" "${vars[@]}" -var style_file "$DECKS/style_$style.lmp" \
+        -log "logs/${style}_np${np}_r${repeat}.log" -screen none)
+    done
+  done
+done
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+"$PYTHON" "$DECKS/bench_pair.py" table "$OUT/logs"

@@ -1,0 +1,254 @@
+"""The LAMMPS decks of lammps-inputs/ on small systems (doc/study.md): every deck runs and writes
+what it promises (doc/data-formats.md), the summary table parses, a killed run resumes without
+losing or repeating a state, the driver rebuilds summary.tsv from complete states only, and wrong
+variables stop with a message that names them."""
+import os
+import shutil
+import signal
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+from analysis import runner
+
+LMP = os.environ.get("ISOPACK_LMP")
+pytestmark = pytest.mark.skipif(not LMP, reason="ISOPACK_LMP is not set: run through ./isopack test, or "
+                                "eval \"$(./isopack env)\" first")
+
+# Small and quick: loose tolerances, a large time step fraction and a fast approach to jamming.
+QUICK = {"tol_force": 1e-3, "tol_stress": 1e-3, "tol_energy": 1e-6, "dtfrac": 0.1, "imax": 1e-2,
+         "thermo_every": 20000}
+N_BEADS = 100
+CYCLE = {"P0": 1e4, "Pmax": 3.1622776601683795e4, "imax_down": 1e-3}
+
+
+def deck(name, log, timeout=240, **variables):
+    """Runs one deck; returns (exit status, screen output)."""
+    command = runner.deck_command(name, {k: v for k, v in variables.items()}, log)
+    result = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
+    return result.returncode, result.stdout + result.stderr
+
+
+def grains_dump(path):
+    with open(path) as handle:
+        lines = handle.read().splitlines()
+    assert lines[0] == "ITEM: TIMESTEP"
+    assert lines[2] == "ITEM: NUMBER OF ATOMS"
+    count = int(lines[3])
+    assert lines[4] == "ITEM: BOX BOUNDS pp pp pp"
+    box = np.array([[float(x) for x in line.split()] for line in lines[5:8]])
+    assert lines[8] == "ITEM: ATOMS id type radius mass x y z vx vy vz omegax omegay omegaz"
+    atoms = np.array([[float(x) for x in line.split()] for line in lines[9:]])
+    assert atoms.shape == (count, 13)
+    return box, atoms
+
+
+def contacts_dump(path):
+    with open(path) as handle:
+        lines = handle.read().splitlines()
+    assert lines[0] == "ITEM: TIMESTEP" and lines[2] == "ITEM: NUMBER OF ENTRIES"
+    assert lines[8] == "ITEM: ENTRIES id1 id2 N Nv Tx Ty Tz ratio h nx ny nz sliding"
+    rows = np.array([[float(x) for x in line.split()] for line in lines[9:]])
+    assert rows.shape == (int(lines[3]), 13)
+    return rows
+
+
+@pytest.fixture(scope="module")
+def assembled(tmp_path_factory):
+    """State A of 100 beads at 10 kPa."""
+    run_dir = str(tmp_path_factory.mktemp("decks"))
+    status, output = deck("assemble.lmp", os.path.join(run_dir, "assemble.log"), protocol="A", n=N_BEADS, seed=5,
+                          dir=run_dir, **QUICK)
+    assert status == 0, output
+    return run_dir
+
+
+def test_assembling_writes_the_state_in_full(assembled):
+    states = os.path.join(assembled, "states")
+    for suffix in ("restart", "grains", "contacts", "row"):
+        assert os.path.exists(os.path.join(states, f"A-1-00-assemble.{suffix}")), suffix
+    rows = runner.read_summary(os.path.join(assembled, "summary.tsv"))
+    with open(os.path.join(assembled, "summary.tsv")) as handle:
+        assert handle.readline().rstrip("\n").split("\t") == runner.SUMMARY_COLUMNS
+    assert len(rows) == 1
+    row = rows[0]
+    assert (row["series"], row["sample"], row["leg"], row["state"]) == ("A", 1.0, "assemble", "A-1-00-assemble")
+    assert row["equilibrated"] == 1.0 and row["steps"] > 0 and row["mu"] == 0.0
+    assert row["P"] == 1e4
+    assert row["kappa"] == pytest.approx((70e9 / (1 - 0.09) / 1e4) ** (2 / 3), rel=1e-9)
+    # frictionless, near random close packing (Table I: 0.637; 100 beads are looser)
+    assert 0.60 < row["phi"] < 0.65 and row["M1"] == 0.0 and row["M2"] == 0.0
+    # eq. (7) from the mean force holds to O(h/a) + the stress tolerance
+    assert row["P_eq7"] == pytest.approx(1e4, rel=1e-2)
+    assert row["zstar"] == pytest.approx(row["z"] / (1 - row["x0"]), rel=1e-9)
+
+    box, atoms = grains_dump(os.path.join(states, "A-1-00-assemble.grains"))
+    assert len(atoms) == N_BEADS
+    assert np.all(atoms[:, 2] == 5e-4)
+    side = box[:, 1] - box[:, 0]
+    assert row["phi"] == pytest.approx(N_BEADS * np.pi / 6 * 1e-9 / np.prod(side), rel=1e-8)
+    contacts = contacts_dump(os.path.join(states, "A-1-00-assemble.contacts"))
+    # z = 2 N_c / n over force-carrying contacts: at most all overlapping pairs
+    assert row["z"] <= 2 * len(contacts) / N_BEADS + 1e-12
+    assert row["meanN"] == pytest.approx(contacts[contacts[:, 2] > 1e-4 * 1e4 * 1e-6, 2].mean(), rel=1e-6)
+
+
+def test_cycle_steps_up_then_back_down(assembled, tmp_path):
+    run_dir = str(tmp_path)
+    status, output = deck("cycle.lmp", os.path.join(run_dir, "cycle.log"), series="A0", mu=0.0, dir=run_dir,
+                          start=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **CYCLE, **QUICK)
+    assert status == 0, output
+    rows = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    assert [r["state"] for r in rows] == ["A0-1-00-assemble", "A0-1-01-up", "A0-1-02-down"]
+    assert [r["P"] for r in rows] == pytest.approx([1e4, 10 ** 4.5, 1e4], rel=1e-9)
+    assert all(r["equilibrated"] == 1.0 for r in rows)
+    assert rows[0]["steps"] == 0 and rows[1]["steps"] > 0
+    # compression densifies; frictionless, the cycle is nearly reversible
+    assert rows[1]["phi"] > rows[0]["phi"]
+    assert rows[2]["phi"] == pytest.approx(rows[0]["phi"], abs=2e-3)
+    for r in rows:
+        for suffix in ("restart", "grains", "contacts"):
+            assert os.path.getsize(os.path.join(run_dir, "states", f"{r['state']}.{suffix}")) > 0
+    # run again: complete, nothing rewritten or repeated
+    status, output = deck("cycle.lmp", os.path.join(run_dir, "again.log"), series="A0", mu=0.0, dir=run_dir,
+                          start=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **CYCLE, **QUICK)
+    assert status == 0 and "nothing to do" in output, output
+    assert len(runner.read_summary(os.path.join(run_dir, "summary.tsv"))) == 3
+
+
+def test_killed_cycle_resumes_from_its_last_complete_state(assembled, tmp_path):
+    run_dir = str(tmp_path)
+    variables = dict(series="A", dir=run_dir, start=os.path.join(assembled, "states", "A-1-00-assemble.restart"),
+                     **dict(CYCLE, Pmax=1e5), **QUICK)
+    command = runner.deck_command("cycle.lmp", variables, os.path.join(run_dir, "killed.log"))
+    first_up = os.path.join(run_dir, "states", "A-1-01-up.row")
+    with subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) as proc:
+        deadline = time.time() + 120
+        while not os.path.exists(first_up) and proc.poll() is None and time.time() < deadline:
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGKILL)
+    assert os.path.exists(first_up), "the cycle did not record its first state"
+    done_before = sorted(name for name in os.listdir(os.path.join(run_dir, "states")) if name.endswith(".row"))
+    assert "A-1-04-down.row" not in done_before, "the cycle ended before it was killed: nothing to resume"
+    with open(first_up) as handle:
+        first_row = handle.read()
+
+    status, output = deck("cycle.lmp", os.path.join(run_dir, "resumed.log"), **variables)
+    assert status == 0, output
+    assert "starts at state" in output and "from " + os.path.join(run_dir, "states") in output
+    with open(first_up) as handle:
+        assert handle.read() == first_row    # a complete state is never rewritten
+    runner.rebuild_summary(run_dir)
+    rows = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    assert [r["state"] for r in rows] == ["A-1-00-assemble", "A-1-01-up", "A-1-02-up", "A-1-03-down",
+                                         "A-1-04-down"]
+    assert all(r["equilibrated"] == 1.0 for r in rows)
+    # the deck's own appended table holds each state once as well
+    with open(os.path.join(run_dir, "summary.tsv")) as handle:
+        states = [line.split("\t")[17] for line in handle.read().splitlines()[1:]]
+    assert len(states) == len(set(states))
+
+
+def test_reconstructed_vibration_C_from_a_dense_state(assembled, tmp_path):
+    run_dir = str(tmp_path)
+    status, output = deck("assemble.lmp", os.path.join(run_dir, "c.log"), protocol="C", n=N_BEADS, dir=run_dir,
+                          dense=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **QUICK)
+    assert status == 0, output
+    (row,) = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    assert row["state"] == "C-1-00-assemble" and row["mu"] == 0.3 and row["P"] == 1e4
+    assert row["equilibrated"] == 1.0
+    # recompressed with friction: mobilised, fewer contacts than the frictionless start
+    assert row["M1"] > 0 and row["M2"] > 0
+    (start,) = runner.read_summary(os.path.join(assembled, "summary.tsv"))
+    assert row["zstar"] < start["zstar"]
+
+
+def test_direct_compression_D_is_loose(tmp_path):
+    run_dir = str(tmp_path)
+    status, output = deck("assemble.lmp", os.path.join(run_dir, "d.log"), protocol="D", n=N_BEADS, seed=3,
+                          dir=run_dir, **QUICK)
+    assert status == 0, output
+    (row,) = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    assert row["P"] == 1e3 and row["mu"] == 0.3 and row["equilibrated"] == 1.0
+    assert 0.53 < row["phi"] < 0.61 and row["x0"] > 0.02
+
+
+def test_unconverged_state_is_recorded_as_such(assembled, tmp_path):
+    run_dir = str(tmp_path)
+    status, output = deck("cycle.lmp", os.path.join(run_dir, "short.log"), series="S", dir=run_dir, maxsteps=50,
+                          start=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **CYCLE, **QUICK)
+    assert status == 0, output
+    assert "did not reach equilibrium in 50 steps" in output
+    rows = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    assert [(r["steps"], r["equilibrated"]) for r in rows[1:]] == [(50.0, 0.0), (50.0, 0.0)]
+
+
+@pytest.mark.parametrize("deck_name, variables, message", [
+    ("assemble.lmp", {"protocol": "E"}, "unknown protocol E; expected -var protocol A, B, C or D"),
+    ("assemble.lmp", {}, "unknown protocol NONE"),
+    ("assemble.lmp", {"protocol": "A", "P0": 0}, "P0 must be > 0 (got 0)"),
+    ("assemble.lmp", {"protocol": "D", "P0": -5}, "P0 must be > 0 (got -5)"),
+    ("assemble.lmp", {"protocol": "C", "dense": "/nonexistent/dense.restart"},
+     "input file /nonexistent/dense.restart (-var dense) does not exist"),
+    ("assemble.lmp", {"protocol": "A", "dtfrac": 0}, "dtfrac must be in (0, 0.5] (got 0)"),
+    ("cycle.lmp", {"series": "A", "P0": 1e4, "start": "/nonexistent/A.restart"},
+     "input file /nonexistent/A.restart (-var start) does not exist"),
+    ("cycle.lmp", {"series": "A", "P0": 1e4}, "give the start state with -var start FILE.restart"),
+    ("cycle.lmp", {"series": "A", "start": "STATE"}, "give the pressure of the start state with -var P0"),
+    ("cycle.lmp", {"start": "STATE"}, "give the series name with -var series NAME"),
+    ("cycle.lmp", {"series": "A", "P0": 0, "start": "STATE"}, "P0 must be > 0 (got 0)"),
+    ("cycle.lmp", {"series": "A", "P0": 1e4, "Pmax": 1e3, "start": "STATE"}, "Pmax (1000.0) must be >= P0"),
+])
+def test_wrong_variables_stop_with_a_message(assembled, tmp_path, deck_name, variables, message):
+    variables = dict(variables, dir=str(tmp_path))
+    if variables.get("start") == "STATE":
+        variables["start"] = os.path.join(assembled, "states", "A-1-00-assemble.restart")
+    status, output = deck(deck_name, os.path.join(str(tmp_path), "bad.log"), **variables)
+    assert status != 0
+    assert "ERROR: " in output and message in output, output
+    assert not os.path.exists(os.path.join(str(tmp_path), "summary.tsv"))
+
+
+def test_summary_is_rebuilt_from_complete_states_only(assembled, tmp_path):
+    run_dir = str(tmp_path)
+    os.makedirs(os.path.join(run_dir, "states"))
+    with open(os.path.join(assembled, "states", "A-1-00-assemble.row")) as handle:
+        row = handle.read()
+    fields = row.rstrip("\n").split("\t")
+    later = "\t".join(fields[:17] + ["A-1-01-up"] + fields[18:]) + "\n"
+    later = later.replace("\tassemble\t", "\tup\t", 1)
+    for name, text in [("A-1-01-up.row", later), ("A-1-00-assemble.row", row),
+                       ("A-1-02-up.row", row[: len(row) // 2])]:    # torn: being written when killed
+        with open(os.path.join(run_dir, "states", name), "w") as handle:
+            handle.write(text)
+    with open(os.path.join(run_dir, "summary.tsv"), "w") as handle:
+        handle.write("stale\n" + row + row)
+    assert runner.rebuild_summary(run_dir) == 2
+    rows = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    assert [r["state"] for r in rows] == ["A-1-00-assemble", "A-1-01-up"]
+
+
+def test_cycle_pressures_match_the_deck():
+    levels = runner.cycle_pressures(1e3, 1e8)
+    assert len(levels) == 21 and levels[10] == pytest.approx(1e8) and levels[-1] == 1e3
+    assert all(b / a == pytest.approx(10 ** 0.5) for a, b in zip(levels[:10], levels[1:11]))
+
+
+@pytest.mark.skipif(shutil.which("mpirun") is None, reason="mpirun is not installed")
+def test_two_ranks_give_the_same_cycle_as_one(assembled, tmp_path):
+    rows = {}
+    for ranks in (1, 2):
+        run_dir = str(tmp_path / f"np{ranks}")
+        variables = dict(series="A", dir=run_dir, start=os.path.join(assembled, "states", "A-1-00-assemble.restart"),
+                         **CYCLE, **QUICK)
+        command = runner.deck_command("cycle.lmp", variables, os.path.join(str(tmp_path), f"np{ranks}.log"), ranks)
+        result = subprocess.run(command, capture_output=True, text=True, timeout=240)
+        assert result.returncode == 0, result.stdout + result.stderr
+        rows[ranks] = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    assert [r["state"] for r in rows[1]] == [r["state"] for r in rows[2]]
+    for one, two in zip(rows[1], rows[2]):
+        assert one["steps"] == two["steps"]
+        for key in ("phi", "z", "zstar", "x0", "Z2", "meanN", "wtilde"):
+            assert two[key] == pytest.approx(one[key], rel=1e-8), (one["state"], key)
