@@ -20,7 +20,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 SUMMARY_COLUMNS = ("series sample leg P kappa phi z zstar x0 Z2 M1 M2 wtilde meanN steps wall_s equilibrated "
-                   "state Z53 Z53t sliding P_eq7 E nu mu diameter density").split()
+                   "state Z53 Z53t sliding P_eq7 E nu mu diameter density broken_steps").split()
 
 # Table I: protocol of each assembled state and its pressure (physics.md section 4).
 PROTOCOL_PRESSURE = {"A": 1e4, "B": 1e3, "C": 1e4, "D": 1e3}
@@ -120,6 +120,8 @@ class Progress:
 
     def line(self, job, line):
         """One line of LAMMPS's screen output."""
+        if line.startswith("WARNING: New thermo_style"):
+            return    # protocol C changes the progress line and back
         if line.startswith(("STATE ", "LEVEL ", "WARNING", "ERROR", "ASSEMBLED", "CYCLE DONE")):
             self.say(job, line.strip())
             return
@@ -164,6 +166,8 @@ def read_rows(run_dir):
         with open(os.path.join(states, name)) as handle:
             text = handle.read()
         fields = text.rstrip("\n").split("\t")
+        if text.endswith("\n") and len(fields) == len(SUMMARY_COLUMNS) - 1:
+            fields.append("nan")    # written before the column broken_steps existed
         if not text.endswith("\n") or len(fields) != len(SUMMARY_COLUMNS):
             continue    # a row being written: its state is not complete
         rows.append(fields)
@@ -262,7 +266,7 @@ def run_job(job, run_dir, progress, ranks=1, common=None, decks=None):
     if not job.cycle:
         return
     cycle = dict(variables, series=job.series, start=os.path.join(states, start + ".restart"),
-                 P0=f"{job.pressure:.10g}", Pmax=f"{job.pmax:.10g}", mu=job.mu)
+                 P0=f"{float(variables.get('P0', job.pressure)):.10g}", Pmax=f"{job.pmax:.10g}", mu=job.mu)
     run_deck("cycle.lmp", cycle, os.path.join(logs, f"{job.name}-cycle-{attempt}.log"), job.name, progress, ranks, decks)
 
 
@@ -368,6 +372,9 @@ def comparison_with_paper(rows):
     lines.append("Along the cycle (paper II section III B in brackets):")
     for name in series_names:
         lines.extend(_cycle_lines(name, [row for row in rows if row["series"] == name]))
+    broken = [row["state"] for row in rows if isinstance(row.get("broken_steps"), float) and row["broken_steps"] > 0]
+    lines.append(f"States whose contact network broke on the way (cycle.lmp, broken_steps > 0): "
+                 f"{', '.join(broken) if broken else 'none'}")
     unconverged = [row["state"] for row in rows if row.get("equilibrated") != 1.0]
     lines.append(f"States not equilibrated within the step limit: {', '.join(unconverged) if unconverged else 'none'}")
     return lines

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Speed of pair gran/hertz/mindlin against LAMMPS's pair granular (same elastic law) and
 # pair gran/hertz/history, on one dense 4000-bead packing, with 1 and 2 MPI ranks (issue 3).
-# usage: bench/bench_pair.sh [steps per run, default 10000] [repeats, default 3]
+# usage: bench/bench_pair.sh [steps per run, default 8000] [repeats, default 3]
 # Environment: ISOPACK_BUILD_DIR (default ./build), BENCH_RANKS (default "1 2").
 # The packing is made once and cached in $ISOPACK_BUILD_DIR/bench-pair/packing.data; logs of the
 # timed runs go to $ISOPACK_BUILD_DIR/bench-pair/logs/. Prints ns per atom-step and the ratios.
 set -euo pipefail
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 ROOT=$(cd "$HERE/.." && pwd)
-STEPS=${1:-10000}
+STEPS=${1:-8000}
 REPEATS=${2:-3}
 RANKS=${BENCH_RANKS:-1 2}
 export ISOPACK_BUILD_DIR=${ISOPACK_BUILD_DIR:-$ROOT/build}
@@ -27,7 +27,7 @@ lmp_np() {    # lmp_np N ARGS...
 
 mkdir -p "$OUT/logs"
 if [ ! -f "$OUT/packing.data" ]; then
-  echo "making the packing (once, about 2 minutes): $OUT/packing.data"
+  echo "making the packing (once, a few minutes): $OUT/packing.data"
   (cd "$OUT" && lmp_np 2 -in "$DECKS/make_packing.lmp" -var out packing.data.tmp -log make_packing.log \
     -screen none)
   mv "$OUT/packing.data.tmp" "$OUT/packing.data"

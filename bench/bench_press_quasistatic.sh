@@ -17,12 +17,13 @@ ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 N=${1:-4000}
 NP=${2:-1}
 WORK=${3:-$ROOT/results/bench_press_quasistatic}
-MAXSTEPS=${MAXSTEPS:-400000}
+MAXSTEPS=${MAXSTEPS:-400000}    # per run; GAINS and PDAMPS override the scanned settings
 mkdir -p "$WORK"
 cd "$WORK"
 
+# LMP: the LAMMPS command with the plugin (default: the project's, via ./isopack lmp -np NP)
 lmp() { # deck, log
-  "$ROOT/isopack" lmp -np "$NP" -in "$1" -log "$2" -screen none -var ROOT "$ROOT" "${@:3}" >/dev/null 2>&1 \
+  ${LMP:-"$ROOT/isopack" lmp -np "$NP"} -in "$1" -log "$2" -screen none "${@:3}" >/dev/null 2>&1 \
     || { echo "LAMMPS failed, see $WORK/$2" >&2; tail -n 5 "$2" >&2; return 1; }
 }
 
@@ -153,8 +154,8 @@ for change in up down; do
     printf '%-12s %-6s %-26s %10s %10s %s\n' "$change" "${method:0:6}" "$label" "$steps" "$seconds" "$eq" | tee -a results.txt
   }
   run_one quasistatic "defaults"
-  for gain in 3 15 75; do run_one deform "k=${gain}/s" -var gain "$gain"; done
-  for pdamp in 3e-6 3e-5 3e-4; do run_one berendsen "Pdamp=${pdamp}s,B=1e8" -var pdamp "$pdamp" -var modulus 1e8; done
+  for gain in ${GAINS:-3 15 75}; do run_one deform "k=${gain}/s" -var gain "$gain"; done
+  for pdamp in ${PDAMPS:-3e-6 3e-5 3e-4}; do run_one berendsen "Pdamp=${pdamp}s,B=1e8" -var pdamp "$pdamp" -var modulus 1e8; done
 done
 
 echo

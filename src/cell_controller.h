@@ -54,8 +54,8 @@ inline void affine_stiffness(const AffineStiffnessSums &sums, double contact_pre
 }
 
 struct CellParameters {
-  double relaxation = 2.0;    // c_T: stress relaxation time in units of sqrt(m/(a B))
-  double response = 0.5;      // c_r: response time of the strain rate, same units
+  double relaxation = 4.0;    // c_T: stress relaxation time in units of sqrt(m/(a B))
+  double response = 1.0;      // c_r: response time of the strain rate, same units
   double imax = 1e-3;         // inertia-number cap
 };
 

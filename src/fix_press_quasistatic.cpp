@@ -225,8 +225,7 @@ void FixPressQuasistatic::init()
   pressure = modify->get_compute_by_id(id_press);
   if (!pressure) error->all(FLERR, "fix press/quasistatic: its pressure compute {} is missing", id_press);
 
-  // a full list: every pair on the ranks of both grains, whatever newton is (weight 1/2)
-  neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_SIZE);
+  neighbor->add_request(this, NeighConst::REQ_SIZE);
 }
 
 void FixPressQuasistatic::init_list(int, NeighList *ptr)
@@ -383,6 +382,7 @@ void FixPressQuasistatic::measure_contacts()
   double **x = atom->x;
   double *radius = atom->radius;
   const int nlocal = atom->nlocal;
+  const bool newton = force->newton_pair;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int *neighbours = list->firstneigh[i];
@@ -396,13 +396,19 @@ void FixPressQuasistatic::measure_contacts()
       const double normal[3] = {delta[0] / distance, delta[1] / distance, delta[2] / distance};
       const double overlap = radius_sum - distance;
       const double effective_radius = radius[i] * radius[j] / radius_sum;
-      sums.add_contact(overlap, distance, normal, effective_radius, 0.5);    // each pair twice in a full list
+      // a half list holds a pair with a ghost on both ranks when newton is off
+      const double weight = (j < nlocal || newton) ? 1.0 : 0.5;
+      sums.add_contact(overlap, distance, normal, effective_radius, weight);
     }
   }
+  const double local[5] = {sums.stiffness_weight[0], sums.stiffness_weight[1], sums.stiffness_weight[2],
+                           sums.virial_weight, sums.contacts};
+  double total[5];
+  MPI_Allreduce(local, total, 5, MPI_DOUBLE, MPI_SUM, world);
   isopack::AffineStiffnessSums global;
-  MPI_Allreduce(sums.stiffness_weight, global.stiffness_weight, 3, MPI_DOUBLE, MPI_SUM, world);
-  MPI_Allreduce(&sums.virial_weight, &global.virial_weight, 1, MPI_DOUBLE, MPI_SUM, world);
-  MPI_Allreduce(&sums.contacts, &global.contacts, 1, MPI_DOUBLE, MPI_SUM, world);
+  for (int k = 0; k < 3; k++) global.stiffness_weight[k] = total[k];
+  global.virial_weight = total[3];
+  global.contacts = total[4];
   const double trace = contact_stress[0] + contact_stress[1] + contact_stress[2];
   isopack::affine_stiffness(global, trace, stiffness);
   coordination = 2.0 * global.contacts / static_cast<double>(atom->natoms);

@@ -2,6 +2,7 @@
 
   bench_pair.py coefficients DATA   shell assignments of the equivalent coefficients of the three styles
   bench_pair.py table LOG_DIR       ns per atom-step (whole loop and Pair section) and ratios, per rank count
+  bench_pair.py lines PLUGIN        (stdin: perf annotate --stdio) share of samples per source line
 
 Equivalences (physics.md section 1, identical glass beads):
   gran/hertz/mindlin : E nu mu zeta, damping force 2 zeta sqrt(m* K_N) v_n, K_N = 2 E* sqrt(R* h).
@@ -13,8 +14,9 @@ Equivalences (physics.md section 1, identical glass beads):
 """
 import math
 import pathlib
+import collections
 import re
-import statistics
+import subprocess
 import sys
 
 import numpy as np
@@ -93,21 +95,30 @@ def coefficients(data_path):
 
 
 def parse_log(path):
+    """ns per atom-step of one run: wall and CPU time (timer full), whole loop and Pair section."""
     text = pathlib.Path(path).read_text()
     loop = re.search(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
-    pair = re.search(r"^Pair\s+\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)", text, re.MULTILINE)
+    loop_cpu = re.search(r"^(\S+)% CPU use with", text, re.MULTILINE)
+    # Section | min | avg | max | %varavg | %CPU | %total  (averages over ranks)
+    pair = re.search(r"^Pair\s+\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)", text,
+                     re.MULTILINE)
     builds = re.search(r"Neighbor list builds = (\d+)", text)
     thermo = re.findall(r"^\s+\d+\s+(\S+)\s+(\S+)\s*$", text, re.MULTILINE)
-    if not (loop and pair):
+    if not (loop and pair and loop_cpu):
         raise SystemExit(f"{path}: no timing breakdown (did the run fail?)")
-    atom_steps = int(loop.group(3)) * int(loop.group(4))
+    per_atom_step = 1e9 / (int(loop.group(3)) * int(loop.group(4)))
+    loop_wall, pair_wall = float(loop.group(1)), float(pair.group(2))
     return {
-        "loop": float(loop.group(1)) / atom_steps * 1e9,
-        "pair": float(pair.group(2)) / atom_steps * 1e9,    # average over ranks
-        "pair_max": float(pair.group(3)) / atom_steps * 1e9,
+        "loop": loop_wall * per_atom_step,
+        "loop_cpu": loop_wall * float(loop_cpu.group(1)) / 100.0 * per_atom_step,
+        "pair": pair_wall * per_atom_step,
+        "pair_cpu": pair_wall * float(pair.group(5)) / 100.0 * per_atom_step,
         "steps": int(loop.group(3)), "atoms": int(loop.group(4)), "builds": int(builds.group(1)),
         "pressure": float(thermo[-1][0]) if thermo else float("nan"),
     }
+
+
+MEASURES = (("loop", "loop wall"), ("pair", "Pair wall"), ("loop_cpu", "loop CPU"), ("pair_cpu", "Pair CPU"))
 
 
 def table(log_dir):
@@ -116,28 +127,62 @@ def table(log_dir):
         match = re.fullmatch(r"(\w+)_np(\d+)_r(\d+)\.log", path.name)
         if match:
             logs.setdefault((match.group(1), int(match.group(2))), []).append(parse_log(path))
-    ranks = sorted({np_ for _, np_ in logs})
-    print("ns per atom-step, wall clock, best of the repeats (median in brackets); ratio = style / ours")
-    print(f"{'ranks':>5} {'style':<26} {'loop':>16} {'Pair':>16} {'loop ratio':>10} {'Pair ratio':>10}"
-          f" {'reneigh':>7} {'P end (Pa)':>11}")
-    for np_ in ranks:
+    some = next(iter(logs.values()))
+    print(f"ns per atom-step ({some[0]['atoms']} atoms, {some[0]['steps']} steps per run, best of {len(some)} "
+          "runs); wall = elapsed, CPU = time on a core (wall x LAMMPS's %CPU, timer full);")
+    print("Pair = the pair style's section, averaged over ranks; x = that style's time / ours")
+    header = " ".join(f"{label:>10} {'x':>5}" for _, label in MEASURES)
+    print(f"| {'ranks':>5} | {'style':<26} | {header} | {'reneigh':>7} | {'P end (Pa)':>10} |")
+    for np_ in sorted({np_ for _, np_ in logs}):
         ours = logs.get(("mindlin", np_))
         for style in STYLES:
             runs = logs.get((style, np_))
             if not runs:
                 continue
-            loop = [run["loop"] for run in runs]
-            pair = [run["pair"] for run in runs]
-            loop_ratio = min(loop) / min(r["loop"] for r in ours) if ours else float("nan")
-            pair_ratio = min(pair) / min(r["pair"] for r in ours) if ours else float("nan")
-            print(f"{np_:>5} {LABELS[style]:<26} {min(loop):7.1f} ({statistics.median(loop):6.1f})"
-                  f" {min(pair):7.1f} ({statistics.median(pair):6.1f}) {loop_ratio:10.2f} {pair_ratio:10.2f}"
-                  f" {runs[0]['builds']:>7} {runs[0]['pressure']:11.4g}")
-    some = next(iter(logs.values()))[0]
-    print(f"{some['atoms']} atoms, {some['steps']} steps per run, {len(next(iter(logs.values())))} repeats")
+            cells = []
+            for key, _ in MEASURES:
+                best = min(run[key] for run in runs)
+                ratio = best / min(run[key] for run in ours) if ours else float("nan")
+                cells.append(f"{best:10.1f} {ratio:5.2f}")
+            print(f"| {np_:>5} | {LABELS[style]:<26} | {' '.join(cells)} | {runs[0]['builds']:>7} |"
+                  f" {runs[0]['pressure']:10.4g} |")
+
+
+def source_lines(plugin):
+    """Samples of perf annotate charged to the outermost inlined line of contact_law.h, else to the
+    line of the calling file; prints the 25 heaviest lines with their text."""
+    samples = []
+    for line in sys.stdin:
+        match = re.match(r"\s+([0-9.]+) :\s+([0-9a-f]+):", line)
+        if match:
+            samples.append((float(match.group(1)), int(match.group(2), 16)))
+    result = subprocess.run(["addr2line", "-a", "-i", "-e", plugin] + [hex(address) for _, address in samples],
+                            capture_output=True, text=True, check=True).stdout.splitlines()
+    frames, current = {}, None
+    for line in result:
+        if line.startswith("0x"):
+            current = int(line, 16)
+            frames[current] = []
+        else:
+            frames[current].append(line.split(" ")[0])    # file:line, innermost first
+    shares = collections.Counter()
+    for share, address in samples:
+        chain = frames.get(address) or ["?:0"]
+        law = [location for location in chain if "contact_law.h" in location]
+        shares[law[-1] if law else chain[-1]] += share
+    texts = {}
+    print(f"{'share':>6}  location: source")
+    for location, share in shares.most_common(25):
+        path, _, number = location.rpartition(":")
+        if path not in texts:
+            texts[path] = pathlib.Path(path).read_text().splitlines() if pathlib.Path(path).is_file() else []
+        number = int(number) if number.isdigit() else 0
+        text = texts[path][number - 1].strip() if 0 < number <= len(texts[path]) else ""
+        print(f"{share:5.1f}%  {pathlib.Path(path).name}:{number}: {text[:100]}")
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3 or sys.argv[1] not in ("coefficients", "table"):
+    commands = {"coefficients": coefficients, "table": table, "lines": source_lines}
+    if len(sys.argv) != 3 or sys.argv[1] not in commands:
         raise SystemExit(__doc__)
-    coefficients(sys.argv[2]) if sys.argv[1] == "coefficients" else table(sys.argv[2])
+    commands[sys.argv[1]](sys.argv[2])

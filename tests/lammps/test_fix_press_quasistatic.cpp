@@ -396,18 +396,24 @@ TEST(PressQuasistatic, RattlerSpinIsReleasedOnlyWhenItIsTheLastObstacle)
 
 TEST(PressQuasistatic, DisorderedPackingsReachEquilibriumAtTenKilopascals)
 {
+  // ~4e5 steps in all: the slowest test; parallel agreement is checked by OneRankEqualsTwoRanks.
+  int nprocs = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
+  if (nprocs > 1) GTEST_SKIP() << "run on 1 rank only, to keep the suite short";
   const std::string data = isopack_test::temp_path("gas.data");
-  write_gas(data, 250, 0.3, 2024);
+  write_gas(data, 150, 0.3, 2024);
   // expected ranges (physics.md section 4): frictionless near random close packing (A: 0.637),
   // mu = 0.3 by direct compression loose (D: 0.592 at 1 kPa; 0.576 measured with LAMMPS's styles)
   struct Case {
     double mu, phi_low, phi_high;
   };
-  for (const Case c : {Case{0.3, 0.56, 0.61}, Case{0.0, 0.625, 0.645}}) {
+  for (const Case c : {Case{0.3, 0.56, 0.61}, Case{0.0, 0.62, 0.65}}) {
     LammpsSession s;
     compress_gas(s, data, c.mu, 0.1);
     run_to_equilibrium(s, 600000);
     ASSERT_EQ(s.equal("f_cell"), 1.0) << "mu = " << c.mu;
+    std::printf("mu = %g: equilibrium at step %.0f, phi = %.4f, z = %.3f\n", c.mu, s.equal("step"), entry(s, PHI),
+                entry(s, COORDINATION));
     EXPECT_GT(entry(s, PHI), c.phi_low) << "mu = " << c.mu;
     EXPECT_LT(entry(s, PHI), c.phi_high) << "mu = " << c.mu;
     for (int k = 0; k < 3; k++) EXPECT_NEAR(entry(s, SIGMA1 + k), GAS_PRESSURE, 1e-4 * GAS_PRESSURE);

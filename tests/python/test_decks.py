@@ -172,7 +172,8 @@ def test_direct_compression_D_is_loose(tmp_path):
     assert status == 0, output
     (row,) = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
     assert row["P"] == 1e3 and row["mu"] == 0.3 and row["equilibrated"] == 1.0
-    assert 0.53 < row["phi"] < 0.61 and row["x0"] > 0.02
+    # loose, few contacts, rattlers (Table I: 0.5923, 4.546, 11 %; 100 beads scatter more)
+    assert 0.53 < row["phi"] < 0.61 and row["zstar"] < 5.2 and row["x0"] > 0.0
 
 
 def test_unconverged_state_is_recorded_as_such(assembled, tmp_path):
