@@ -45,6 +45,7 @@ inline double effective_shear_modulus(double youngs_i, double poisson_i, double 
 struct LawOptions {
   bool coulomb_total = false;    // Coulomb limit mu*(N + N_v) instead of mu*N (paper: elastic N)
   bool rescale = true;           // scale T down with K_T on unloading (paper: yes)
+  bool track_dissipation = false;    // fill ContactForce::dissipation_rate and stiffness_loss (costs ~8 %)
 };
 
 // Per-contact history, stored by LAMMPS's fix NEIGH_HISTORY as `size` doubles.
@@ -201,7 +202,7 @@ inline ContactForce evaluate_contact(const ContactCoefficients &coeff, const Law
   if (advance) {
     tangential = follow_contact(tangential, state.normal, dt * state.normal_spin);
     const double previous_stiffness = history.previous_tangential_stiffness;
-    const double carried_sq = dot(tangential, tangential);
+    const double carried_sq = options.track_dissipation ? dot(tangential, tangential) : 0.0;
     if (options.rescale && force.tangential_stiffness < previous_stiffness)
       tangential = (force.tangential_stiffness / previous_stiffness) * tangential;
     if (carried_sq > 0.0 && previous_stiffness > 0.0)
@@ -220,15 +221,16 @@ inline ContactForce evaluate_contact(const ContactCoefficients &coeff, const Law
   if (force.sliding) tangential = (limit / std::sqrt(magnitude_sq)) * tangential;
   force.tangential_force = tangential;
 
-  force.dissipation_rate = -force.viscous_force * normal_velocity;
-  if (force.sliding) {
-    const double slip_power = -dot(tangential, state.relative_velocity);    // T is normal to n
-    force.dissipation_rate += slip_power > 0.0 ? slip_power : 0.0;
-  }
-
   if (advance) {
     history.tangential_force = tangential;
     history.previous_tangential_stiffness = force.tangential_stiffness;
+  }
+
+  force.dissipation_rate = 0.0;
+  if (options.track_dissipation) {
+    force.dissipation_rate = -force.viscous_force * normal_velocity;
+    const double slip_power = -dot(tangential, state.relative_velocity);    // T is normal to n
+    if (force.sliding && slip_power > 0.0) force.dissipation_rate += slip_power;
   }
   return force;
 }

@@ -93,10 +93,10 @@ void PairGranHertzMindlin::allocate()
 void PairGranHertzMindlin::settings(int narg, char **arg)
 {
   const char *expected = "expected: pair_style gran/hertz/mindlin [coulomb elastic|total] "
-                         "[rescale yes|no] [affine yes|no]";
+                         "[rescale yes|no] [affine yes|no] [dissipation yes|no]";
   for (int iarg = 0; iarg < narg; iarg += 2) {
     const std::string keyword = arg[iarg];
-    if (keyword != "coulomb" && keyword != "rescale" && keyword != "affine")
+    if (keyword != "coulomb" && keyword != "rescale" && keyword != "affine" && keyword != "dissipation")
       error->all(FLERR, "Unknown pair_style gran/hertz/mindlin keyword '{}'; {}", keyword, expected);
     if (iarg + 1 >= narg)
       error->all(FLERR, "Pair_style gran/hertz/mindlin keyword '{}' needs a value; {}", keyword, expected);
@@ -108,6 +108,7 @@ void PairGranHertzMindlin::settings(int narg, char **arg)
     } else {
       const bool flag = utils::logical(FLERR, value, false, lmp) != 0;
       if (keyword == "rescale") options.rescale = flag;
+      else if (keyword == "dissipation") options.track_dissipation = flag;
       else affine_flag = flag ? 1 : 0;
     }
   }
@@ -338,7 +339,8 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
       }
 
       const bool counted = newton_pair || j < nlocal || tag[i] < tag[j];
-      if (advance && counted) local_dissipation += contact.dissipation_rate * dt + contact.stiffness_loss;
+      if (options.track_dissipation && advance && counted)
+        local_dissipation += contact.dissipation_rate * dt + contact.stiffness_loss;
 
       const double energy = eflag || record_contacts ? isopack::contact_energy(contact, state.overlap) : 0.0;
       if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, total.x, total.y, total.z, delx, dely, delz);
@@ -422,18 +424,20 @@ void PairGranHertzMindlin::read_restart(FILE *fp)
 
 void PairGranHertzMindlin::write_restart_settings(FILE *fp)
 {
-  const int flags[3] = {options.coulomb_total ? 1 : 0, options.rescale ? 1 : 0, affine_flag};
-  fwrite(flags, sizeof(int), 3, fp);
+  const int flags[4] = {options.coulomb_total ? 1 : 0, options.rescale ? 1 : 0, affine_flag,
+                        options.track_dissipation ? 1 : 0};
+  fwrite(flags, sizeof(int), 4, fp);
 }
 
 void PairGranHertzMindlin::read_restart_settings(FILE *fp)
 {
-  int flags[3];
-  if (comm->me == 0) utils::sfread(FLERR, flags, sizeof(int), 3, fp, nullptr, error);
-  MPI_Bcast(flags, 3, MPI_INT, 0, world);
+  int flags[4];
+  if (comm->me == 0) utils::sfread(FLERR, flags, sizeof(int), 4, fp, nullptr, error);
+  MPI_Bcast(flags, 4, MPI_INT, 0, world);
   options.coulomb_total = flags[0] != 0;
   options.rescale = flags[1] != 0;
   affine_flag = flags[2];
+  options.track_dissipation = flags[3] != 0;
 }
 
 double PairGranHertzMindlin::dissipated_energy() const

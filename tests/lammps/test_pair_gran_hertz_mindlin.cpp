@@ -197,7 +197,7 @@ TEST_F(PairGranHertzMindlin, EnergyBalanceClosesWithDissipation)
   // changes under T); the integrator makes it close to O(dt) only. Measured: 1.0016.
   for (const std::string newton : {"on", "off"}) {
     LammpsSession session;
-    session.commands(packing_setup(data, newton) + pair_commands(0.3, 0.3));
+    session.commands(packing_setup(data, newton) + pair_commands(0.3, 0.3, "dissipation yes"));
     session.commands("compute rotation all erotate/sphere\nfix integrate all nve/sphere\n"
                      "thermo_modify norm no\nrun 0\n");
     // the plugin's class is not linked into the test: read this rank's share through Pair::extract

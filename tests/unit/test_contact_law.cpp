@@ -321,6 +321,24 @@ TEST(ContactLaw, NewContactStartsFromZeroAndGetsFirstIncrement)
   EXPECT_EQ(history.previous_tangential_stiffness, mindlin_stiffness(coeff.effective_shear_modulus, DIAMETER / 4, overlap));
 }
 
+TEST(ContactLaw, DissipationIsTrackedOnlyOnRequestAndChangesNothingElse)
+{
+  const auto coeff = glass(0.3, 0.5);
+  const ContactState state = pair_state(1e-6, {2e-2, 0.0, -1e-2});
+  LawOptions tracked;
+  tracked.track_dissipation = true;
+  TangentialHistory plain_history{{1e-2, 0, 0}, 1.2 * mindlin_stiffness(coeff.effective_shear_modulus, DIAMETER / 4, 1e-6)};
+  TangentialHistory tracked_history = plain_history;
+  const ContactForce plain = evaluate_contact(coeff, {}, state, 1e-8, plain_history, true);
+  const ContactForce with = evaluate_contact(coeff, tracked, state, 1e-8, tracked_history, true);
+  EXPECT_EQ(plain.dissipation_rate, 0.0);
+  EXPECT_EQ(plain.tangential_force.x, with.tangential_force.x);
+  EXPECT_EQ(plain_history.tangential_force.x, tracked_history.tangential_force.x);
+  // dashpot power alpha v_n^2, plus the energy of the unloading scale-down
+  EXPECT_NEAR(with.dissipation_rate, -with.viscous_force * -1e-2, 1e-12 * std::fabs(with.viscous_force * 1e-2));
+  EXPECT_GT(with.stiffness_loss, 0.0);
+}
+
 TEST(ContactLaw, ContactEnergyFormula)
 {
   TangentialHistory history{{2e-3, 0, 0}, 0.0};
