@@ -185,6 +185,8 @@ TEST_F(PairGranHertzMindlin, FrictionlessElasticPackingConservesEnergyToSecondOr
     return worst;
   };
   const double coarse = energy_drift(4e-8, 400), fine = energy_drift(2e-8, 800);
+  std::printf("[ measured ] largest |E - E0|/E0: %.3g at dt = 4e-8 s, %.3g at 2e-8 s (ratio %.2f)\n", coarse,
+              fine, coarse / fine);
   EXPECT_LT(coarse, 1e-3);
   EXPECT_GT(coarse / fine, 3.0) << "coarse " << coarse << " fine " << fine;
   EXPECT_LT(coarse / fine, 5.0) << "coarse " << coarse << " fine " << fine;
