@@ -8,7 +8,6 @@ from the last complete state.
 """
 import argparse
 import os
-import subprocess
 import sys
 
 from . import runner
@@ -34,16 +33,6 @@ def demo_jobs(series, n, pmax):
     return jobs
 
 
-def run_analysis(run_dir):
-    """The analysis package's command line on the run (analysis/cli.py), if it is there."""
-    if not os.path.exists(os.path.join(os.path.dirname(__file__), "cli.py")):
-        print("demo: the analysis package is not installed yet; skipping report and figures")
-        return
-    result = subprocess.run([sys.executable, "-m", "analysis", run_dir], cwd=runner.root_dir())
-    if result.returncode != 0:
-        print(f"demo: the analysis stopped with status {result.returncode} (the summary is complete)")
-
-
 def main(argv=None):
     args = parse(sys.argv[1:] if argv is None else argv)
     jobs = demo_jobs(args.series, args.n, args.pmax)
@@ -54,13 +43,7 @@ def main(argv=None):
     os.makedirs(args.out, exist_ok=True)
     progress = runner.Progress(quiet_thermo=args.quiet)
     failures = runner.run_jobs(jobs, args.out, args.jobs, progress, common={"thermo_every": 20000})
-    rows = runner.read_summary(os.path.join(args.out, "summary.tsv"))
-    print(f"demo: {len(rows)} states in {os.path.join(args.out, 'summary.tsv')}")
-    run_analysis(args.out)
-    print("\n".join(runner.comparison_with_paper(rows)))
-    for name, message in failures.items():
-        print(f"demo: {name} failed: {message}", file=sys.stderr)
-    return 1 if failures else 0
+    return runner.finish("demo", args.out, failures, analyse=True)
 
 
 if __name__ == "__main__":

@@ -407,3 +407,25 @@ def _cycle_lines(name, rows):
     text += f", phi change {mean:+.1e}" + (f" ± {std:.1e}" if count > 1 else "") if count else ""
     text += " [|.| < 2e-4]" if name in ("A", "B", "C") else ""
     return [text]
+
+
+def run_analysis(label, run_dir):
+    """The analysis package's command line on the run (analysis/cli.py), if it is there."""
+    if not os.path.exists(os.path.join(os.path.dirname(__file__), "cli.py")):
+        print(f"{label}: the analysis package is not installed yet; skipping report and figures")
+        return
+    result = subprocess.run([sys.executable, "-m", "analysis", run_dir], cwd=root_dir())
+    if result.returncode != 0:
+        print(f"{label}: the analysis stopped with status {result.returncode} (the summary is complete)")
+
+
+def finish(label, run_dir, failures, analyse=False):
+    """Closing lines of a driver: the summary, the analysis if asked, the comparison with Table I."""
+    rows = read_summary(os.path.join(run_dir, "summary.tsv"))
+    print(f"{label}: {len(rows)} states in {os.path.join(run_dir, 'summary.tsv')}")
+    if analyse:
+        run_analysis(label, run_dir)
+    print("\n".join(comparison_with_paper(rows)))
+    for name, message in failures.items():
+        print(f"{label}: {name} failed: {message}", file=sys.stderr)
+    return 1 if failures else 0

@@ -72,12 +72,7 @@ def main(argv=None):
     os.makedirs(args.out, exist_ok=True)
     failures = runner.run_jobs(jobs, args.out, args.jobs, runner.Progress(quiet_thermo=args.quiet), args.ranks,
                                common)
-    rows = runner.read_summary(os.path.join(args.out, "summary.tsv"))
-    print(f"study: {len(rows)} states in {os.path.join(args.out, 'summary.tsv')}")
-    print("\n".join(runner.comparison_with_paper(rows)))
-    for name, message in failures.items():
-        print(f"study: {name} failed: {message}", file=sys.stderr)
-    return 1 if failures else 0
+    return runner.finish("study", args.out, failures)
 
 
 if __name__ == "__main__":
