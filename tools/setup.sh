@@ -51,9 +51,10 @@ fetch_lammps_tarball() {
   local opts=(-o "Dir::Etc::SourceList=$tmp/sources.list" -o Dir::Etc::SourceParts=/dev/null
               -o "Dir::State::Lists=$tmp/lists" -o Debug::NoLocking=1)
   say "downloading LAMMPS $LAMMPS_DEB_VERSION source from $mirror (132 MB)"
-  apt-get "${opts[@]}" update >"$tmp/log" 2>&1
-  # The .dsc answers 404 and apt exits non-zero; the tarball arrives anyway: trust the hash.
-  (cd "$dir" && apt-get "${opts[@]}" source --download-only "lammps=$LAMMPS_DEB_VERSION" >>"$tmp/log" 2>&1)
+  apt-get "${opts[@]}" update >"$tmp/log" 2>&1 || true
+  # The .dsc answers 404 and apt exits non-zero; the tarball arrives anyway: trust the hash, not the
+  # exit code (and do not let `set -e` of the caller stop here).
+  (cd "$dir" && apt-get "${opts[@]}" source --download-only "lammps=$LAMMPS_DEB_VERSION" >>"$tmp/log" 2>&1) || true
   echo "$LAMMPS_SHA256  $file" | sha256sum -c --status \
     || { cat "$tmp/log" >&2; die "LAMMPS tarball missing or sha256 mismatch: $file"; }
   rm -rf "$tmp"
