@@ -157,6 +157,24 @@ double max_abs(const std::map<long, Vec3> &a)
   return worst;
 }
 
+void on_rank_zero_alone(const std::function<void(LammpsSession &)> &body)
+{
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm alone;
+  MPI_Comm_split(MPI_COMM_WORLD, rank == 0 ? 0 : MPI_UNDEFINED, 0, &alone);
+  if (rank == 0) {
+    try {
+      LammpsSession session(alone);
+      body(session);
+    } catch (std::exception &e) {
+      ADD_FAILURE() << "single-rank run failed: " << e.what();
+    }
+    MPI_Comm_free(&alone);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+}
+
 std::string source_path(const std::string &relative)
 {
   return std::string(ISOPACK_SOURCE_DIR) + "/" + relative;

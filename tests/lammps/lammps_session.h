@@ -12,6 +12,7 @@
 #include "variable.h"
 
 #include <array>
+#include <functional>
 #include <map>
 #include <mpi.h>
 #include <string>
@@ -52,6 +53,11 @@ class LammpsSession {
 // Largest absolute component difference between two gathered maps (infinity if the IDs differ).
 double max_difference(const std::map<long, Vec3> &a, const std::map<long, Vec3> &b);
 double max_abs(const std::map<long, Vec3> &a);
+
+// Runs body with a LAMMPS instance on rank 0 alone while the other ranks wait: the second half of
+// a "1 rank = 2 ranks" test (only one live instance per process has the plugin's styles, so the
+// parallel instance must be gone first). An exception on rank 0 is a test failure, never a hang.
+void on_rank_zero_alone(const std::function<void(LammpsSession &)> &body);
 
 std::string source_path(const std::string &relative);
 std::string temp_path(const std::string &name);    // unique per test and rank count, shared by ranks

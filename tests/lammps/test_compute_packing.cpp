@@ -361,9 +361,8 @@ TEST(ComputePacking, NewtonOnEqualsOff)
 
 TEST(ComputePacking, OneRankEqualsTwoRanks)
 {
-  int nprocs = 1, rank = 0;
+  int nprocs = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (nprocs != 2) GTEST_SKIP() << "needs 2 ranks";
   const std::string data = isopack_test::temp_path("random.data");
   Snapshot both;
@@ -373,17 +372,10 @@ TEST(ComputePacking, OneRankEqualsTwoRanks)
     relax_disordered(s, data, "on", COMPARE_STEPS);
     both = snapshot(s);
   }
-  // one LAMMPS instance at a time holds the plugin's styles: the 1-rank run comes second
-  MPI_Comm single;
-  MPI_Comm_split(MPI_COMM_WORLD, rank == 0 ? 0 : MPI_UNDEFINED, 0, &single);
-  if (rank == 0) {
-    LammpsSession s(single);
+  isopack_test::on_rank_zero_alone([&](LammpsSession &s) {
     relax_disordered(s, data, "on", COMPARE_STEPS);
-    const Snapshot one = snapshot(s);
-    expect_same(both, one, 1e-9);
-    MPI_Comm_free(&single);
-  }
-  MPI_Barrier(MPI_COMM_WORLD);
+    expect_same(both, snapshot(s), 1e-9);
+  });
 }
 
 TEST(ComputePacking, ErrorsNameTheProblem)

@@ -547,9 +547,8 @@ TEST(PressQuasistatic, RestartedRunContinuesTheCell)
 
 TEST(PressQuasistatic, OneRankEqualsTwoRanks)
 {
-  int nprocs = 1, rank = 0;
+  int nprocs = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (nprocs != 2) GTEST_SKIP() << "needs 2 ranks";
   dense_packing();
   Snapshot both;
@@ -559,20 +558,14 @@ TEST(PressQuasistatic, OneRankEqualsTwoRanks)
     s.command("run 1000");
     both = snapshot(s);
   }
-  // one LAMMPS instance at a time holds the plugin's styles: the 1-rank run comes second
-  MPI_Comm single;
-  MPI_Comm_split(MPI_COMM_WORLD, rank == 0 ? 0 : MPI_UNDEFINED, 0, &single);
-  if (rank == 0) {
-    LammpsSession s(single);
+  isopack_test::on_rank_zero_alone([&](LammpsSession &s) {
     start_driven(s, 0.7);
     s.command("run 1000");
     const Snapshot one = snapshot(s);
     std::printf("ranks: dx %g dv %g dbox %g\n", isopack_test::max_difference(one.x, both.x),
                 isopack_test::max_difference(one.v, both.v), one.box[0] - both.box[0]);
     expect_same(both, one, ROUNDOFF_POSITION_TOL, ROUNDOFF_RELATIVE_TOL);
-    MPI_Comm_free(&single);
-  }
-  MPI_Barrier(MPI_COMM_WORLD);
+  });
 }
 
 TEST(PressQuasistatic, NewtonOffEqualsNewtonOn)

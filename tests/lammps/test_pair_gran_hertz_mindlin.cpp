@@ -36,34 +36,6 @@ double relative_difference(const std::map<long, Vec3> &a, const std::map<long, V
   return max_difference(a, b) / std::max(max_abs(a), 1e-300);
 }
 
-// Runs fn on a LAMMPS instance that lives on rank 0 alone (other ranks wait), broadcasting the result.
-std::map<long, Vec3> on_rank_zero(const std::function<std::map<long, Vec3>(LammpsSession &)> &fn)
-{
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm solo;
-  MPI_Comm_split(MPI_COMM_WORLD, rank == 0 ? 0 : MPI_UNDEFINED, 0, &solo);
-  std::vector<double> flat;
-  if (rank == 0) {
-    try {    // a failure must not leave the other ranks waiting in MPI_Bcast
-      LammpsSession session(solo);
-      for (const auto &[tag, value] : fn(session))
-        flat.insert(flat.end(), {double(tag), value[0], value[1], value[2]});
-    } catch (std::exception &e) {
-      ADD_FAILURE() << "single-rank run failed: " << e.what();
-      flat.clear();
-    }
-    MPI_Comm_free(&solo);
-  }
-  int count = static_cast<int>(flat.size());
-  MPI_Bcast(&count, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  flat.resize(count);
-  MPI_Bcast(flat.data(), count, MPI_DOUBLE, 0, MPI_COMM_WORLD);
-  std::map<long, Vec3> result;
-  for (int n = 0; n + 3 < count; n += 4) result[long(flat[n])] = {flat[n + 1], flat[n + 2], flat[n + 3]};
-  return result;
-}
-
 class PairGranHertzMindlin : public ::testing::Test {
  protected:
   void SetUp() override
@@ -308,8 +280,9 @@ TEST_F(PairGranHertzMindlin, OneRankEqualsTwoRanks)
     LammpsSession parallel;    // one live instance at a time gets the plugin's styles
     two_ranks = forces(parallel);
   }
-  const auto one_rank = on_rank_zero(forces);
-  EXPECT_LT(relative_difference(two_ranks, one_rank), 1e-9);
+  on_rank_zero_alone([&](LammpsSession &alone) {
+    EXPECT_LT(relative_difference(two_ranks, forces(alone)), 1e-9);
+  });
 }
 
 TEST_F(PairGranHertzMindlin, SplitRunEqualsContinuousRun)
