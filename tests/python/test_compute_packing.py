@@ -6,7 +6,6 @@ plugin's pair gran/hertz/mindlin and compute packing; skipped, with the reason, 
 the fixture's frictionless A0 assembled state: the positions are written as a data file and LAMMPS
 recomputes every contact from them (run 0: T = 0, as in the frictionless state)."""
 import os
-import re
 import shutil
 import subprocess
 
@@ -70,9 +69,6 @@ def run_compute_packing(tmp_path, fixture_run, ranks):
     command = lammps_command(ranks) + ["-in", "in.packing", "-log", "none", "-echo", "none"]
     result = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=120)
     output = result.stdout + result.stderr
-    missing = re.search(r"Unrecognized (pair|compute) style '?(gran/hertz/mindlin|packing)", output)
-    if missing:
-        pytest.skip(f"the project's LAMMPS lacks {missing.group(1)} style {missing.group(2)}")
     assert result.returncode == 0, output[-3000:]
     line = [ln for ln in output.splitlines() if ln.startswith("PACKING ")][-1]
     return row, dict(zip(sorted(ENTRIES), map(float, line.split()[1:])))
