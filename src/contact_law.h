@@ -187,6 +187,7 @@ inline ContactForce evaluate_contact(const ContactCoefficients &coeff, const Law
 {
   ContactForce force;
   const double overlap = state.overlap;
+  // hertz_force, hertz_stiffness and mindlin_stiffness, sharing one square root
   const double root_overlap_radius = std::sqrt(state.effective_radius * overlap);
   force.normal_force = (4.0 / 3.0) * coeff.effective_modulus * root_overlap_radius * overlap;
   force.normal_stiffness = 2.0 * coeff.effective_modulus * root_overlap_radius;
