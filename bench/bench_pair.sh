@@ -2,7 +2,9 @@
 # Speed of pair gran/hertz/mindlin against LAMMPS's pair granular (same elastic law) and
 # pair gran/hertz/history, on one dense 4000-bead packing, with 1 and 2 MPI ranks (issue 3).
 # usage: bench/bench_pair.sh [steps per run, default 8000] [repeats, default 3]
-# Environment: ISOPACK_BUILD_DIR (default ./build), BENCH_RANKS (default "1 2").
+# Environment: ISOPACK_BUILD_DIR (default ./build), BENCH_RANKS (default "1 2"), BENCH_STYLES (default
+# "mindlin granular history hooke_history hooke"; the last two are LAMMPS's cheapest granular styles,
+# a different, linear law, timed as reference points).
 # The packing is made once and cached in $ISOPACK_BUILD_DIR/bench-pair/packing.data; logs of the
 # timed runs go to $ISOPACK_BUILD_DIR/bench-pair/logs/. Prints ns per atom-step and the ratios.
 set -euo pipefail
@@ -40,16 +42,17 @@ echo "packing: ${coeff[natoms]} beads, phi = ${coeff[phi]}, z = ${coeff[coordina
   "mean overlap / d = ${coeff[mean_overlap_over_d]}"
 echo "ours: E = ${coeff[youngs]} nu = ${coeff[poisson]} mu = ${coeff[mu]} zeta = ${coeff[zeta]};" \
   "granular: tsuji restitution e = ${coeff[restitution]};" \
-  "gran/hertz/history: kn = ${coeff[kn]} kt = ${coeff[kt]} gamman = ${coeff[gamman]} gammat = 0"
+  "gran/hertz/history: kn = ${coeff[kn]} kt = ${coeff[kt]} gamman = ${coeff[gamman]} gammat = 0;" \
+  "references gran/hooke(/history): kn = ${coeff[kn_linear]} kt = ${coeff[kt_linear]} gamman = ${coeff[gamman_linear]}"
 
 rm -f "$OUT"/logs/*.log
 vars=(-var data "$OUT/packing.data" -var steps "$STEPS")
-for name in youngs poisson mu zeta restitution kn kt gamman; do vars+=(-var "$name" "${coeff[$name]}"); done
+for name in youngs poisson mu zeta restitution kn kt gamman kn_linear kt_linear gamman_linear; do vars+=(-var "$name" "${coeff[$name]}"); done
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 for repeat in $(seq 1 "$REPEATS"); do
   for np in $RANKS; do
     # Styles interleaved, so that a burst of load from elsewhere hits all of them alike.
-    for style in mindlin granular history; do
+    for style in ${BENCH_STYLES:-mindlin granular history hooke_history hooke}; do
       (cd "$OUT" && lmp_np "$np" -in "$DECKS/run_pair.lmp" "${vars[@]}" -var style_file "$DECKS/style_$style.lmp" \
         -log "logs/${style}_np${np}_r${repeat}.log" -screen none)
     done

@@ -17,7 +17,8 @@ ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 N=${1:-4000}
 NP=${2:-1}
 WORK=${3:-$ROOT/results/bench_press_quasistatic}
-MAXSTEPS=${MAXSTEPS:-400000}    # per run; GAINS and PDAMPS override the scanned settings
+MAXSTEPS=${MAXSTEPS:-400000}    # per run; GAINS, PDAMPS: the scanned settings
+                                # (empty: that method is skipped)
 mkdir -p "$WORK"
 cd "$WORK"
 
@@ -154,8 +155,8 @@ for change in up down; do
     printf '%-12s %-6s %-26s %10s %10s %s\n' "$change" "${method:0:6}" "$label" "$steps" "$seconds" "$eq" | tee -a results.txt
   }
   run_one quasistatic "defaults"
-  for gain in ${GAINS:-3 15 75}; do run_one deform "k=${gain}/s" -var gain "$gain"; done
-  for pdamp in ${PDAMPS:-3e-6 3e-5 3e-4}; do run_one berendsen "Pdamp=${pdamp}s,B=1e8" -var pdamp "$pdamp" -var modulus 1e8; done
+  for gain in ${GAINS-3 15 75}; do run_one deform "k=${gain}/s" -var gain "$gain"; done
+  for pdamp in ${PDAMPS-3e-6 3e-5 3e-4}; do run_one berendsen "Pdamp=${pdamp}s,B=1e8" -var pdamp "$pdamp" -var modulus 1e8; done
 done
 
 echo

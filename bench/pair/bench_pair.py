@@ -11,6 +11,10 @@ Equivalences (physics.md section 1, identical glass beads):
   gran/hertz/history : N = kn h sqrt(R* h) -> kn = 4 E*/3; K_T = kt sqrt(R* h) -> kt = 8 G*;
                        damping gamman m* sqrt(R* h) v_n, equal to ours at the mean overlap h0 of the
                        packing (ours grows like h^1/4, theirs like h^1/2).
+  gran/hooke/history, gran/hooke : not the same law; reference points, the cheapest granular styles of
+                       LAMMPS (linear springs, no square root; gran/hooke keeps no history). kn =
+                       N(h0)/h0 = (2/3) K_N(h0) (the same force at the mean overlap), kt = K_T(h0),
+                       gamman = 2 zeta sqrt(m* K_N(h0)) / m* (damping force m* gamman v_n).
 """
 import math
 import pathlib
@@ -27,8 +31,9 @@ YOUNGS = 70.0e9
 POISSON = 0.3
 MU = 0.3
 ZETA = 0.5
-STYLES = ("mindlin", "granular", "history")
-LABELS = {"mindlin": "gran/hertz/mindlin (ours)", "granular": "granular", "history": "gran/hertz/history"}
+STYLES = ("mindlin", "granular", "history", "hooke_history", "hooke")
+LABELS = {"mindlin": "gran/hertz/mindlin (ours)", "granular": "granular", "history": "gran/hertz/history",
+          "hooke_history": "gran/hooke/history (ref.)", "hooke": "gran/hooke (ref.)"}
 
 
 def read_packing(path):
@@ -85,6 +90,8 @@ def coefficients(data_path):
     values = {
         "youngs": YOUNGS, "poisson": POISSON, "mu": MU, "zeta": ZETA, "restitution": restitution,
         "kn": 4.0 / 3.0 * effective_modulus, "kt": 8.0 * effective_shear, "gamman": gamman,
+        "kn_linear": 2.0 / 3.0 * normal_stiffness, "kt_linear": 8.0 * effective_shear * root,
+        "gamman_linear": 2.0 * ZETA * math.sqrt(effective_mass * normal_stiffness) / effective_mass,
         "natoms": len(diameters), "ncontacts": len(overlaps),
         "coordination": 2.0 * len(overlaps) / len(diameters),
         "phi": float(np.sum(math.pi / 6.0 * diameters**3) / np.prod(sides)),

@@ -18,8 +18,8 @@ eval "$("$ROOT/isopack" env)"
 lammps_src=$(sed -n 's/^LAMMPS_SOURCE_DIR:PATH=//p' "$ISOPACK_BUILD_DIR/CMakeCache.txt")
 lammps_bin=$(sed -n 's/^LAMMPS_BINARY_DIR:PATH=//p' "$ISOPACK_BUILD_DIR/CMakeCache.txt")
 cmake -S "$ROOT" -B "$PROF_BUILD" -DLAMMPS_SOURCE_DIR="$lammps_src" -DLAMMPS_BINARY_DIR="$lammps_bin" \
-  -DISOPACK_TESTS=OFF -DCMAKE_CXX_FLAGS="-g" >"$PROF_BUILD.log" 2>&1
-cmake --build "$PROF_BUILD" --target isopackplugin -j "$(nproc)" >>"$PROF_BUILD.log" 2>&1
+  -DISOPACK_TESTS=OFF -DCMAKE_CXX_FLAGS="-g" >"$ISOPACK_BUILD_DIR/profile-build.log" 2>&1
+cmake --build "$PROF_BUILD" --target isopackplugin -j "$(nproc)" >>"$ISOPACK_BUILD_DIR/profile-build.log" 2>&1
 plugin=$PROF_BUILD/plugin/isopackplugin.so
 
 vars=(-var data "$OUT/packing.data" -var steps "$STEPS" -var style_file "$HERE/style_mindlin.lmp")
