@@ -35,9 +35,16 @@ struct AffineStiffnessSums {
   void add_contact(double overlap, double distance, const double normal[3], double effective_radius,
                    double weight = 1.0)
   {
-    const double root = std::sqrt(effective_radius * overlap);
-    for (int k = 0; k < 3; k++) stiffness_weight[k] += weight * root * distance * distance * normal[k] * normal[k];
-    virial_weight += weight * root * overlap * distance;
+    add_contact_radius(std::sqrt(effective_radius * overlap), overlap, distance, normal, weight);
+  }
+
+  // The same, given Hertz's contact radius sqrt(R* h) (the pair style has it already).
+  void add_contact_radius(double contact_radius, double overlap, double distance, const double normal[3],
+                          double weight = 1.0)
+  {
+    for (int k = 0; k < 3; k++)
+      stiffness_weight[k] += weight * contact_radius * distance * distance * normal[k] * normal[k];
+    virial_weight += weight * contact_radius * overlap * distance;
     contacts += weight;
   }
 };

@@ -114,6 +114,7 @@ struct ContactForce {
   double viscous_force;        // N_v (eq. 3)
   Vec tangential_force;        // T (on i)
   double normal_stiffness;     // K_N
+  double contact_radius;       // sqrt(R* h), Hertz's contact radius
   double tangential_stiffness; // K_T (eq. 2)
   bool sliding;                // Coulomb limit reached at this update
   double dissipation_rate;     // power lost in the dashpot, alpha v_n^2, and by sliding, -T.v_t
@@ -189,6 +190,7 @@ inline ContactForce evaluate_contact(const ContactCoefficients &coeff, const Law
   const double overlap = state.overlap;
   // hertz_force, hertz_stiffness and mindlin_stiffness, sharing one square root
   const double root_overlap_radius = std::sqrt(state.effective_radius * overlap);
+  force.contact_radius = root_overlap_radius;
   force.normal_force = (4.0 / 3.0) * coeff.effective_modulus * root_overlap_radius * overlap;
   force.normal_stiffness = 2.0 * coeff.effective_modulus * root_overlap_radius;
   force.tangential_stiffness = 8.0 * coeff.effective_shear_modulus * root_overlap_radius;

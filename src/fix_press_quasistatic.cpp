@@ -3,6 +3,7 @@
 ------------------------------------------------------------------------- */
 
 #include "fix_press_quasistatic.h"
+#include "pair_gran_hertz_mindlin.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -36,7 +37,7 @@ const char *const AXIS_NAME[3] = {"x", "y", "z"};
 }    // namespace
 
 FixPressQuasistatic::FixPressQuasistatic(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), release_spin(true), pressure(nullptr), list(nullptr), mean_diameter(0.0),
+    Fix(lmp, narg, arg), release_spin(true), pressure(nullptr), list(nullptr), hertz_mindlin(nullptr), mean_diameter(0.0),
     mean_mass(0.0), grain_count(0), coordination(0.0), solid_fraction(0.0), rotational_energy_ratio(0.0),
     spin_releases(0), network_losses(0)
 {
@@ -225,6 +226,9 @@ void FixPressQuasistatic::init()
   pressure = modify->get_compute_by_id(id_press);
   if (!pressure) error->all(FLERR, "fix press/quasistatic: its pressure compute {} is missing", id_press);
 
+  hertz_mindlin = dynamic_cast<PairGranHertzMindlin *>(force->pair_match("gran/hertz/mindlin", 1));
+  if (hertz_mindlin) hertz_mindlin->request_stiffness_sums();
+  // also with gran/hertz/mindlin: the fallback when its sums are not those of this step
   neighbor->add_request(this, NeighConst::REQ_SIZE);
 }
 
@@ -375,8 +379,27 @@ void FixPressQuasistatic::measure_stress()
   }
 }
 
-// Affine stiffness of the contact network (cell_controller.h) from the overlapping pairs.
+// Affine stiffness of the contact network (cell_controller.h) from the overlapping pairs: summed by
+// gran/hertz/mindlin in its force evaluation of this step, else by a loop over the fix's own list.
 void FixPressQuasistatic::measure_contacts()
+{
+  const isopack::AffineStiffnessSums *from_pair =
+      hertz_mindlin ? hertz_mindlin->stiffness_sums_of_step(update->ntimestep) : nullptr;
+  const isopack::AffineStiffnessSums sums = from_pair ? *from_pair : sum_contacts();
+  const double local[5] = {sums.stiffness_weight[0], sums.stiffness_weight[1], sums.stiffness_weight[2],
+                           sums.virial_weight, sums.contacts};
+  double total[5];
+  MPI_Allreduce(local, total, 5, MPI_DOUBLE, MPI_SUM, world);
+  isopack::AffineStiffnessSums global;
+  for (int k = 0; k < 3; k++) global.stiffness_weight[k] = total[k];
+  global.virial_weight = total[3];
+  global.contacts = total[4];
+  const double trace = contact_stress[0] + contact_stress[1] + contact_stress[2];
+  isopack::affine_stiffness(global, trace, stiffness);
+  coordination = 2.0 * global.contacts / static_cast<double>(atom->natoms);
+}
+
+isopack::AffineStiffnessSums FixPressQuasistatic::sum_contacts() const
 {
   isopack::AffineStiffnessSums sums;
   double **x = atom->x;
@@ -401,24 +424,14 @@ void FixPressQuasistatic::measure_contacts()
       sums.add_contact(overlap, distance, normal, effective_radius, weight);
     }
   }
-  const double local[5] = {sums.stiffness_weight[0], sums.stiffness_weight[1], sums.stiffness_weight[2],
-                           sums.virial_weight, sums.contacts};
-  double total[5];
-  MPI_Allreduce(local, total, 5, MPI_DOUBLE, MPI_SUM, world);
-  isopack::AffineStiffnessSums global;
-  for (int k = 0; k < 3; k++) global.stiffness_weight[k] = total[k];
-  global.virial_weight = total[3];
-  global.contacts = total[4];
-  const double trace = contact_stress[0] + contact_stress[1] + contact_stress[2];
-  isopack::affine_stiffness(global, trace, stiffness);
-  coordination = 2.0 * global.contacts / static_cast<double>(atom->natoms);
+  return sums;
 }
 
 void FixPressQuasistatic::measure_solid_fraction()
 {
   double local = 0.0;
   for (int i = 0; i < atom->nlocal; i++)
-    if (atom->mask[i] & groupbit) local += std::pow(atom->radius[i], 3);
+    if (atom->mask[i] & groupbit) local += atom->radius[i] * atom->radius[i] * atom->radius[i];
   double total;
   MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
   solid_fraction = 4.0 * MathConst::MY_PI / 3.0 * total / (domain->xprd * domain->yprd * domain->zprd);
@@ -531,6 +544,10 @@ double FixPressQuasistatic::compute_vector(int n)
       return rotational_energy_ratio;
     case 15:
       return static_cast<double>(network_losses);
+    case 16:
+    case 17:
+    case 18:
+      return stiffness[n - 16];
     default:
       return 0.0;
   }

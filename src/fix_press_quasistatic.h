@@ -39,7 +39,7 @@ class FixPressQuasistatic : public Fix {
   void write_restart(FILE *) override;
   void restart(char *) override;
 
-  static constexpr int VECTOR_SIZE = 16;
+  static constexpr int VECTOR_SIZE = 19;
   static constexpr int RESTART_SIZE = 17;
 
  private:
@@ -58,6 +58,7 @@ class FixPressQuasistatic : public Fix {
   std::string id_press;
   class Compute *pressure;
   class NeighList *list;
+  class PairGranHertzMindlin *hertz_mindlin;    // the pair style when it sums the stiffness for us
 
   // group constants, set in setup()
   double mean_diameter, mean_mass;
@@ -90,6 +91,7 @@ class FixPressQuasistatic : public Fix {
   void keep_for_control();
   void measure_stress();
   void measure_contacts();
+  isopack::AffineStiffnessSums sum_contacts() const;
   isopack::PackingMeasurement measure_grains(double &translational_energy, double &rotational_energy);
   double release_spin_of_group();
   void measure_solid_fraction();

@@ -36,7 +36,8 @@ static const char COEFF_USAGE[] = "pair_coeff I J E nu mu zeta";
 PairGranHertzMindlin::PairGranHertzMindlin(LAMMPS *lmp) :
     Pair(lmp), affine_flag(1), youngs_pair(nullptr), poisson_pair(nullptr), mu_pair(nullptr),
     zeta_pair(nullptr), contact_coeffs(nullptr), dt(0.0), maxrad(nullptr), fix_history(nullptr),
-    local_dissipation(0.0), record_contacts(false), records_timestep(-1)
+    local_dissipation(0.0), record_contacts(false), records_timestep(-1), sum_stiffness(false),
+    stiffness_sums_timestep(-1)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -267,6 +268,10 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
     records.clear();
     records_timestep = update->ntimestep;
   }
+  if (sum_stiffness) {
+    stiffness_sums = isopack::AffineStiffnessSums();
+    stiffness_sums_timestep = update->ntimestep;
+  }
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -339,6 +344,10 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
       }
 
       const bool counted = newton_pair || j < nlocal || tag[i] < tag[j];
+      if (sum_stiffness && counted) {
+        const double normal[3] = {state.normal.x, state.normal.y, state.normal.z};
+        stiffness_sums.add_contact_radius(contact.contact_radius, state.overlap, distance, normal);
+      }
       if (options.track_dissipation && advance && counted)
         local_dissipation += contact.dissipation_rate * dt + contact.stiffness_loss;
 

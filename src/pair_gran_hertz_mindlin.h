@@ -14,6 +14,7 @@ PairStyle(gran/hertz/mindlin,PairGranHertzMindlin);
 
 #include "pair.h"
 
+#include "cell_controller.h"
 #include "contact_law.h"
 #include "contact_record.h"
 
@@ -51,6 +52,14 @@ class PairGranHertzMindlin : public Pair {
   {
     return contact_coeffs[itype][jtype];
   }
+  // fix press/quasistatic calls this in its init(): every force evaluation then also sums what the
+  // cell's affine stiffness needs, instead of the fix looping over the pairs again.
+  void request_stiffness_sums() { sum_stiffness = true; }
+  // The sums of the force evaluation of `step` on this rank (each contact once), or nullptr.
+  const isopack::AffineStiffnessSums *stiffness_sums_of_step(bigint step) const
+  {
+    return sum_stiffness && stiffness_sums_timestep == step ? &stiffness_sums : nullptr;
+  }
   double youngs_modulus(int type) const { return youngs_pair[type][type]; }
   double poisson_ratio(int type) const { return poisson_pair[type][type]; }
   const isopack::LawOptions &law_options() const { return options; }
@@ -77,6 +86,9 @@ class PairGranHertzMindlin : public Pair {
   bool record_contacts;
   std::vector<isopack::ContactRecord> records;
   bigint records_timestep;
+  bool sum_stiffness;
+  isopack::AffineStiffnessSums stiffness_sums;
+  bigint stiffness_sums_timestep;
 
   void allocate();
   void mix_coefficients(int i, int j);

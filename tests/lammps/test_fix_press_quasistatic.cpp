@@ -27,7 +27,7 @@ const double MASS = DENSITY * M_PI * DIAMETER * DIAMETER * DIAMETER / 6.0;
 // vector indices, 1-based (doc/fix_press_quasistatic.md)
 enum {
   SIGMA1 = 1, SIGMA2, SIGMA3, RATE1, RATE2, RATE3, INERTIA, FORCE, MOMENT, STRESS_ERROR, ENERGY, PHI,
-  SPIN_RELEASES, COORDINATION, ROTATIONAL_ENERGY, NETWORK_LOSSES
+  SPIN_RELEASES, COORDINATION, ROTATIONAL_ENERGY, NETWORK_LOSSES, STIFFNESS1, STIFFNESS2, STIFFNESS3
 };
 
 std::string num(double x)
@@ -587,6 +587,35 @@ TEST(PressQuasistatic, NewtonOffEqualsNewtonOn)
   std::printf("newton: dx %g dv %g\n", isopack_test::max_difference(on.x, off.x),
               isopack_test::max_difference(on.v, off.v));
   expect_same(on, off, ROUNDOFF_POSITION_TOL, ROUNDOFF_RELATIVE_TOL);
+}
+
+// gran/hertz/mindlin sums the affine stiffness in its force evaluation; with any other Hertz pair
+// style the fix loops over the pairs itself. Same packing, same static forces (pair granular
+// hertz/material equals ours to round-off, at rest: B is fitted to the contact virial, which would
+// hold viscous forces otherwise): both paths must give the same B and coordination.
+TEST(PressQuasistatic, StiffnessSummedByThePairEqualsTheFixOwnLoop)
+{
+  dense_packing();
+  auto measured = [](const std::string &pair, const std::string &newton) {
+    LammpsSession s;
+    s.commands(header(newton) + "read_data " + dense_packing() + "\n" + pair +
+               grains(0.05 * contact_time(DRIVEN_PRESSURE)) +
+               "velocity all set 0 0 0\nset group all omega 0 0 0\n" + driven_cell() + "run 0\n");
+    return std::array<double, 4>{entry(s, STIFFNESS1), entry(s, STIFFNESS2), entry(s, STIFFNESS3),
+                                 entry(s, COORDINATION)};
+  };
+  const std::string granular =
+      "pair_style granular\npair_coeff * * hertz/material " + num(YOUNGS) + " 0.0 " + num(POISSON) +
+      " tangential linear_nohistory 0 0\n";
+  const auto ours = measured(material(0.3), "on");
+  for (const auto &[label, other] : {std::pair<std::string, std::array<double, 4>>{"granular", measured(granular, "on")},
+                                     {"newton off", measured(material(0.3), "off")}}) {
+    for (int k = 0; k < 3; k++) {
+      EXPECT_GT(ours[k], 100.0 * DRIVEN_PRESSURE) << "a jammed packing is much stiffer than its pressure";
+      EXPECT_NEAR(other[k] / ours[k], 1.0, 1e-12) << label << ", axis " << k;
+    }
+    EXPECT_DOUBLE_EQ(other[3], ours[3]) << label;
+  }
 }
 
 // ---------------------------------------------------------------- bad input
