@@ -47,6 +47,13 @@ function(isopack_lammps_target target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter -fno-math-errno)
 endfunction()
 isopack_lammps_target(isopack_styles)
+# The batched contact loop of gran/hertz/mindlin: `#pragma omp simd` (no OpenMP runtime), and
+# no FP traps so that its selects can evaluate both sides (results are unchanged).
+# No FMA contraction either: the batched law then gives the bits of the scalar law of contact_law.h
+# (AVX-512 with FMA measured no faster).
+set(ISOPACK_BATCH_OPTIONS "-fopenmp-simd;-fno-trapping-math;-ffp-contract=off")
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/pair_gran_hertz_mindlin.cpp PROPERTIES
+  COMPILE_OPTIONS "${ISOPACK_BATCH_OPTIONS}")
 
 function(isopack_plugin_module target outdir)
   add_library(${target} MODULE ${PROJECT_SOURCE_DIR}/src/isopack_plugin.cpp $<TARGET_OBJECTS:isopack_styles>)
@@ -83,6 +90,9 @@ add_executable(isopack_unit_tests ${ISOPACK_UNIT_TESTS})
 target_include_directories(isopack_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(isopack_unit_tests PRIVATE GTest::gtest_main)
 isopack_link_fftw(isopack_unit_tests)    # structure_factor.h
+# the batched law compiled as in the plugin, vectorised
+set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/unit/test_contact_batch.cpp PROPERTIES
+  COMPILE_OPTIONS "${ISOPACK_BATCH_OPTIONS}")
 add_test(NAME unit COMMAND isopack_unit_tests)
 
 # ------------------------------- integration tests: a LAMMPS instance in-process

@@ -6,6 +6,8 @@
 
 #include "pair_gran_hertz_mindlin.h"
 
+#include "contact_batch.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -33,11 +35,50 @@ static const char HISTORY_FIX_ID[] = "ISOPACK_HERTZ_MINDLIN_HISTORY";
 static const char HISTORY_DUMMY_ID[] = "ISOPACK_HERTZ_MINDLIN_HISTORY_DUMMY";
 static const char COEFF_USAGE[] = "pair_coeff I J E nu mu zeta";
 
+// ---------------------------------------------------------------- batched contact evaluation
+// The common time step (advance, no records, no dissipation tally) evaluates the touching pairs in
+// batches: a scalar pass gathers them into structure-of-arrays form, a branch-free loop (selects
+// instead of ifs) evaluates the law of contact_law.h with the same operations, vectorised by the
+// compiler, and a scalar pass scatters forces, torques and history in the original order, so that
+// every sum is accumulated in the same order as by the scalar loop.
+namespace {
+
+using isopack::BATCH;
+using isopack::BatchParameters;
+using isopack::ContactBatch;
+using isopack::batch_kernel;
+
+// Dispatched at load time on the CPU (ifunc): SSE2 (any x86-64), AVX2 (x86-64-v3), AVX-512 (x86-64-v4).
+// -DISOPACK_NO_BATCH_CLONES builds only the one of the compiler flags.
+#if !defined(ISOPACK_NO_BATCH_CLONES) && defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__ELF__)
+#define ISOPACK_BATCH_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
+#else
+#define ISOPACK_BATCH_CLONES
+#endif
+
+ISOPACK_BATCH_CLONES
+void evaluate_batch(ContactBatch *__restrict b, int n, const BatchParameters &p)
+{
+  const int variant = (p.affine ? 4 : 0) + (p.rescale ? 2 : 0) + (p.coulomb_total ? 1 : 0);
+  switch (variant) {
+    case 0: batch_kernel<false, false, false>(b, n, p); break;
+    case 1: batch_kernel<false, false, true>(b, n, p); break;
+    case 2: batch_kernel<false, true, false>(b, n, p); break;
+    case 3: batch_kernel<false, true, true>(b, n, p); break;
+    case 4: batch_kernel<true, false, false>(b, n, p); break;
+    case 5: batch_kernel<true, false, true>(b, n, p); break;
+    case 6: batch_kernel<true, true, false>(b, n, p); break;
+    default: batch_kernel<true, true, true>(b, n, p); break;
+  }
+}
+
+}    // namespace
+
 PairGranHertzMindlin::PairGranHertzMindlin(LAMMPS *lmp) :
     Pair(lmp), affine_flag(1), youngs_pair(nullptr), poisson_pair(nullptr), mu_pair(nullptr),
     zeta_pair(nullptr), contact_coeffs(nullptr), dt(0.0), maxrad(nullptr), fix_history(nullptr),
     local_dissipation(0.0), record_contacts(false), records_timestep(-1), sum_stiffness(false),
-    stiffness_sums_timestep(-1)
+    stiffness_sums_timestep(-1), batch(nullptr)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -55,6 +96,7 @@ PairGranHertzMindlin::PairGranHertzMindlin(LAMMPS *lmp) :
 PairGranHertzMindlin::~PairGranHertzMindlin()
 {
   if (copymode) return;
+  delete static_cast<ContactBatch *>(batch);
   delete[] pvector;
   if (modify->get_fix_by_id(HISTORY_FIX_ID)) modify->delete_fix(HISTORY_FIX_ID);
   if (modify->get_fix_by_id(HISTORY_DUMMY_ID)) modify->delete_fix(HISTORY_DUMMY_ID);
@@ -279,6 +321,131 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
   int **firstneigh = list->firstneigh;
   int **firsttouch = fix_history->firstflag;
   double **firsthistory = fix_history->firstvalue;
+
+  if (advance && !record_contacts && !options.track_dissipation) {
+    if (!batch) batch = new ContactBatch;
+    ContactBatch &b = *static_cast<ContactBatch *>(batch);
+    BatchParameters parameters;
+    parameters.dt = dt;
+    for (int k = 0; k < 6; k++) parameters.gradient[k] = gradient[k];
+    parameters.affine = affine;
+    parameters.rescale = options.rescale;
+    parameters.coulomb_total = options.coulomb_total;
+    // LAMMPS's per-atom 2d arrays are contiguous: flat pointers spare the row loads and let the
+    // compiler know that the stores to f and torque touch nothing else.
+    const double *__restrict xf = x[0];
+    const double *__restrict vf = v[0];
+    const double *__restrict wf = omega[0];
+    double *__restrict ff = f[0];
+    double *__restrict tq = torque[0];
+    int count = 0;
+    auto flush = [&]() {
+      evaluate_batch(&b, count, parameters);
+      for (int k = 0; k < count; k++) {
+        const int i = b.i[k], j = b.j[k];
+        double *history_values = b.history[k];
+        history_values[0] = b.tx[k];
+        history_values[1] = b.ty[k];
+        history_values[2] = b.tz[k];
+        history_values[3] = b.kprev[k];
+        const double fx = b.fx[k], fy = b.fy[k], fz = b.fz[k];
+        ff[3 * i + 0] += fx;
+        ff[3 * i + 1] += fy;
+        ff[3 * i + 2] += fz;
+        tq[3 * i + 0] += b.tix[k];
+        tq[3 * i + 1] += b.tiy[k];
+        tq[3 * i + 2] += b.tiz[k];
+        if (newton_pair || j < nlocal) {
+          ff[3 * j + 0] -= fx;
+          ff[3 * j + 1] -= fy;
+          ff[3 * j + 2] -= fz;
+          tq[3 * j + 0] += b.tjx[k];
+          tq[3 * j + 1] += b.tjy[k];
+          tq[3 * j + 2] += b.tjz[k];
+        }
+        if (sum_stiffness && (newton_pair || j < nlocal || tag[i] < tag[j])) {
+          const double normal[3] = {b.nx[k], b.ny[k], b.nz[k]};
+          stiffness_sums.add_contact_radius(b.contact_radius[k], b.overlap[k], b.distance[k], normal);
+        }
+        if (evflag) {
+          double energy = 0.0;
+          if (eflag) {
+            isopack::ContactForce contact;
+            contact.normal_force = b.normal_force[k];
+            contact.tangential_force = {b.tx[k], b.ty[k], b.tz[k]};
+            contact.tangential_stiffness = b.kprev[k];
+            energy = isopack::contact_energy(contact, b.overlap[k]);
+          }
+          ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, fx, fy, fz, b.dx[k], b.dy[k], b.dz[k]);
+        }
+      }
+      count = 0;
+    };
+    for (int ii = 0; ii < inum; ii++) {
+      const int i = ilist[ii];
+      const double xi = xf[3 * i + 0], yi = xf[3 * i + 1], zi = xf[3 * i + 2];
+      const double radius_i = radius[i];
+      const int itype = type[i];
+      int *touch = firsttouch[i];
+      double *all_history = firsthistory[i];
+      const int *jlist = firstneigh[i];
+      const int jnum = numneigh[i];
+      const isopack::ContactCoefficients *coeff_i = contact_coeffs[itype];
+      for (int jj = 0; jj < jnum; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const double delx = xi - xf[3 * j + 0];
+        const double dely = yi - xf[3 * j + 1];
+        const double delz = zi - xf[3 * j + 2];
+        const double rsq = delx * delx + dely * dely + delz * delz;
+        const double radius_j = radius[j];
+        const double radsum = radius_i + radius_j;
+        double *history_values = &all_history[HISTORY_SIZE * jj];
+        if (rsq >= radsum * radsum) {
+          if (touch[jj]) {
+            touch[jj] = 0;
+            for (int m = 0; m < HISTORY_SIZE; m++) history_values[m] = 0.0;
+          }
+          continue;
+        }
+        touch[jj] = 1;
+        const int k = count++;
+        b.i[k] = i;
+        b.j[k] = j;
+        b.history[k] = history_values;
+        b.dx[k] = delx;
+        b.dy[k] = dely;
+        b.dz[k] = delz;
+        b.rsq[k] = rsq;
+        b.ri[k] = radius_i;
+        b.rj[k] = radius_j;
+        b.mi[k] = rmass[i];
+        b.mj[k] = rmass[j];
+        b.dvx[k] = vf[3 * i + 0] - vf[3 * j + 0];
+        b.dvy[k] = vf[3 * i + 1] - vf[3 * j + 1];
+        b.dvz[k] = vf[3 * i + 2] - vf[3 * j + 2];
+        b.wix[k] = wf[3 * i + 0];
+        b.wiy[k] = wf[3 * i + 1];
+        b.wiz[k] = wf[3 * i + 2];
+        b.wjx[k] = wf[3 * j + 0];
+        b.wjy[k] = wf[3 * j + 1];
+        b.wjz[k] = wf[3 * j + 2];
+        const isopack::ContactCoefficients &c = coeff_i[type[j]];
+        b.modulus[k] = c.effective_modulus;
+        b.shear_modulus[k] = c.effective_shear_modulus;
+        b.friction[k] = c.friction;
+        b.damping[k] = c.damping_ratio;
+        b.tx[k] = history_values[0];
+        b.ty[k] = history_values[1];
+        b.tz[k] = history_values[2];
+        b.kprev[k] = history_values[3];
+        if (count == BATCH) flush();
+      }
+    }
+    if (count) flush();
+    pvector[0] = local_dissipation;
+    if (vflag_fdotr) virial_fdotr_compute();
+    return;
+  }
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];

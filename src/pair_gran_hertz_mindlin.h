@@ -89,6 +89,7 @@ class PairGranHertzMindlin : public Pair {
   bool sum_stiffness;
   isopack::AffineStiffnessSums stiffness_sums;
   bigint stiffness_sums_timestep;
+  void *batch;    // ContactBatch of the batched contact loop (pair_gran_hertz_mindlin.cpp)
 
   void allocate();
   void mix_coefficients(int i, int j);

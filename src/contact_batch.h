@@ -1,0 +1,168 @@
+// Batched form of the contact law of contact_law.h, for the inner loop of gran/hertz/mindlin.
+//
+// The pair style gathers the touching pairs into a ContactBatch (structure of arrays) and calls
+// batch_kernel(), a branch-free loop (selects instead of ifs) that the compiler vectorises. It does
+// what contact_state(), evaluate_contact() (advance == true, no dissipation tally) and grain_loads()
+// do, with the same floating-point operations in the same order: without FMA contraction the results
+// are bitwise those of the scalar law (tests/unit/test_contact_batch.cpp). A change to the law in
+// contact_law.h must be made here too.
+//
+// Pure and header-only, no LAMMPS dependency.
+#ifndef ISOPACK_CONTACT_BATCH_H
+#define ISOPACK_CONTACT_BATCH_H
+
+#include <cmath>
+
+namespace isopack {
+
+constexpr int BATCH = 64;    // contacts per batch
+
+struct alignas(64) ContactBatch {
+  // in
+  double dx[BATCH], dy[BATCH], dz[BATCH], rsq[BATCH];
+  double ri[BATCH], rj[BATCH], mi[BATCH], mj[BATCH];
+  double dvx[BATCH], dvy[BATCH], dvz[BATCH];
+  double wix[BATCH], wiy[BATCH], wiz[BATCH], wjx[BATCH], wjy[BATCH], wjz[BATCH];
+  double modulus[BATCH], shear_modulus[BATCH], friction[BATCH], damping[BATCH];
+  // in and out: the history
+  double tx[BATCH], ty[BATCH], tz[BATCH], kprev[BATCH];
+  // out
+  double fx[BATCH], fy[BATCH], fz[BATCH];
+  double tix[BATCH], tiy[BATCH], tiz[BATCH], tjx[BATCH], tjy[BATCH], tjz[BATCH];
+  double nx[BATCH], ny[BATCH], nz[BATCH], overlap[BATCH], distance[BATCH], contact_radius[BATCH],
+      normal_force[BATCH];
+  // bookkeeping
+  int i[BATCH], j[BATCH];
+  double *history[BATCH];
+};
+
+struct BatchParameters {
+  double dt;
+  double gradient[6];
+  bool affine, rescale, coulomb_total;
+};
+
+// The options are template parameters: the vectoriser does not take a select on a loop invariant.
+template <bool affine, bool rescale, bool coulomb_total>
+inline __attribute__((always_inline)) void batch_kernel(ContactBatch *__restrict b, int n,
+                                                        const BatchParameters &p)
+{
+  const double dt = p.dt;
+  const double g0 = p.gradient[0], g1 = p.gradient[1], g2 = p.gradient[2], g3 = p.gradient[3],
+               g4 = p.gradient[4], g5 = p.gradient[5];
+#pragma omp simd
+  for (int k = 0; k < n; k++) {
+    const double delx = b->dx[k], dely = b->dy[k], delz = b->dz[k];
+    const double radius_i = b->ri[k], radius_j = b->rj[k], mass_i = b->mi[k], mass_j = b->mj[k];
+    const double wix = b->wix[k], wiy = b->wiy[k], wiz = b->wiz[k];
+    const double wjx = b->wjx[k], wjy = b->wjy[k], wjz = b->wjz[k];
+    // contact_state()
+    const double distance = std::sqrt(b->rsq[k]);
+    const double radius_sum = radius_i + radius_j;
+    const double mass_sum = mass_i + mass_j;
+    const double inverse = 1.0 / (distance * radius_sum * mass_sum);
+    const double overlap = radius_sum - distance;
+    const double nfac = radius_sum * mass_sum * inverse;
+    const double nx = nfac * delx, ny = nfac * dely, nz = nfac * delz;
+    const double effective_radius = radius_i * radius_j * distance * mass_sum * inverse;
+    const double effective_mass = mass_i * mass_j * distance * radius_sum * inverse;
+    const double lever_i = radius_i - 0.5 * overlap;
+    const double lever_j = radius_j - 0.5 * overlap;
+    const double lsx = lever_i * wix + lever_j * wjx;
+    const double lsy = lever_i * wiy + lever_j * wjy;
+    const double lsz = lever_i * wiz + lever_j * wjz;
+    const double ax = affine ? g0 * delx + g5 * dely + g4 * delz : 0.0;
+    const double ay = affine ? g1 * dely + g3 * delz : 0.0;
+    const double az = affine ? g2 * delz : 0.0;
+    const double rvx = (b->dvx[k] + ax) - (lsy * nz - lsz * ny);
+    const double rvy = (b->dvy[k] + ay) - (lsz * nx - lsx * nz);
+    const double rvz = (b->dvz[k] + az) - (lsx * ny - lsy * nx);
+    const double normal_spin = 0.5 * ((wix + wjx) * nx + (wiy + wjy) * ny + (wiz + wjz) * nz);
+
+    // evaluate_contact()
+    const double root_overlap_radius = std::sqrt(effective_radius * overlap);
+    const double modulus = b->modulus[k];
+    const double normal_force = (4.0 / 3.0) * modulus * root_overlap_radius * overlap;
+    const double normal_stiffness = 2.0 * modulus * root_overlap_radius;
+    const double tangential_stiffness = 8.0 * b->shear_modulus[k] * root_overlap_radius;
+    const double normal_velocity = rvx * nx + rvy * ny + rvz * nz;
+    const double zeta = b->damping[k];
+    const double viscous_root = std::sqrt(effective_mass * normal_stiffness);
+    const double viscous_force = zeta > 0.0 ? -2.0 * zeta * viscous_root * normal_velocity : 0.0;
+
+    // follow_contact(T, n, dt * normal_spin)
+    const double t0x = b->tx[k], t0y = b->ty[k], t0z = b->tz[k];
+    const double spin_angle = dt * normal_spin;
+    const double magnitude_sq = t0x * t0x + t0y * t0y + t0z * t0z;
+    const double along_normal = t0x * nx + t0y * ny + t0z * nz;
+    const double px = t0x - along_normal * nx, py = t0y - along_normal * ny, pz = t0z - along_normal * nz;
+    const double ux = px + spin_angle * (ny * pz - nz * py);
+    const double uy = py + spin_angle * (nz * px - nx * pz);
+    const double uz = pz + spin_angle * (nx * py - ny * px);
+    const bool zero = magnitude_sq == 0.0;
+    const double lost = along_normal * along_normal / (zero ? 1.0 : magnitude_sq);
+    const double angle_sq = spin_angle * spin_angle;
+    const double e = angle_sq - lost - lost * angle_sq;
+    const double series = 1.0 - e * (0.5 - e * (0.375 - 0.3125 * e));
+    const double exact = 1.0 / std::sqrt(1.0 + e);
+    const double scale = std::fabs(e) < 1e-3 ? series : exact;
+    const bool gone = lost >= 1.0;
+    double t1x = zero ? t0x : (gone ? 0.0 : scale * ux);
+    double t1y = zero ? t0y : (gone ? 0.0 : scale * uy);
+    double t1z = zero ? t0z : (gone ? 0.0 : scale * uz);
+
+    // scale-down on unloading, then the elastic increment
+    const double previous_stiffness = b->kprev[k];
+    const double ratio = tangential_stiffness / previous_stiffness;
+    const bool unloading = rescale && tangential_stiffness < previous_stiffness;
+    t1x = unloading ? ratio * t1x : t1x;
+    t1y = unloading ? ratio * t1y : t1y;
+    t1z = unloading ? ratio * t1z : t1z;
+    const double tvx = rvx - normal_velocity * nx;
+    const double tvy = rvy - normal_velocity * ny;
+    const double tvz = rvz - normal_velocity * nz;
+    const double increment = tangential_stiffness * dt;
+    t1x = t1x - increment * tvx;
+    t1y = t1y - increment * tvy;
+    t1z = t1z - increment * tvz;
+
+    // Coulomb
+    const double load = coulomb_total ? normal_force + viscous_force : normal_force;
+    const double limit = b->friction[k] * (load > 0.0 ? load : 0.0);
+    const double tsq = t1x * t1x + t1y * t1y + t1z * t1z;
+    const bool sliding = tsq > limit * limit;
+    const double cut = limit / std::sqrt(tsq);
+    t1x = sliding ? cut * t1x : t1x;
+    t1y = sliding ? cut * t1y : t1y;
+    t1z = sliding ? cut * t1z : t1z;
+    b->tx[k] = t1x;
+    b->ty[k] = t1y;
+    b->tz[k] = t1z;
+    b->kprev[k] = tangential_stiffness;
+
+    // grain_loads()
+    const double cx = ny * t1z - nz * t1y, cy = nz * t1x - nx * t1z, cz = nx * t1y - ny * t1x;
+    const double total_normal = normal_force + viscous_force;
+    b->fx[k] = total_normal * nx + t1x;
+    b->fy[k] = total_normal * ny + t1y;
+    b->fz[k] = total_normal * nz + t1z;
+    const double li = -lever_i, lj = -lever_j;
+    b->tix[k] = li * cx;
+    b->tiy[k] = li * cy;
+    b->tiz[k] = li * cz;
+    b->tjx[k] = lj * cx;
+    b->tjy[k] = lj * cy;
+    b->tjz[k] = lj * cz;
+    b->nx[k] = nx;
+    b->ny[k] = ny;
+    b->nz[k] = nz;
+    b->overlap[k] = overlap;
+    b->distance[k] = distance;
+    b->contact_radius[k] = root_overlap_radius;
+    b->normal_force[k] = normal_force;
+  }
+}
+
+}    // namespace isopack
+
+#endif

@@ -1,0 +1,163 @@
+// The batched, branch-free contact law (contact_batch.h) against the scalar law of contact_law.h:
+// the same operations, so the same bits, over random contacts that visit every branch of the law.
+#include "contact_batch.h"
+#include "contact_law.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <random>
+
+using namespace isopack;
+
+namespace {
+
+struct Case {
+  Vec delta;
+  Grain grain_i, grain_j;
+  ContactCoefficients coeff;
+  TangentialHistory history;
+};
+
+// Random touching pairs: new contacts, loaded ones, unloading (scale-down), sliding, fast spin (the
+// exact branch of follow_contact), T along n (all of T lost), no damping.
+Case random_case(std::mt19937_64 &rng, int kind)
+{
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), positive(0.5, 1.5);
+  Case c;
+  const double radius_i = 0.5e-3 * positive(rng), radius_j = 0.5e-3 * positive(rng);
+  const double overlap = 1e-6 * positive(rng);
+  Vec direction = {unit(rng), unit(rng), unit(rng)};
+  direction = (1.0 / norm(direction)) * direction;
+  c.delta = (radius_i + radius_j - overlap) * direction;
+  auto grain = [&](double radius, double velocity, double spin) {
+    const double mass = 2500.0 * 4.0 / 3.0 * M_PI * radius * radius * radius;
+    return Grain{{velocity * unit(rng), velocity * unit(rng), velocity * unit(rng)},
+                 {spin * unit(rng), spin * unit(rng), spin * unit(rng)}, radius, mass};
+  };
+  const double spin = kind == 4 ? 1e6 : 10.0;    // kind 4: spin angle ~ 0.05 per step
+  c.grain_i = grain(radius_i, 1e-3, spin);
+  c.grain_j = grain(radius_j, 1e-3, spin);
+  c.coeff = {effective_modulus(70e9, 0.3, 70e9, 0.3), effective_shear_modulus(70e9, 0.3, 70e9, 0.3),
+             kind == 3 ? 1e-4 : 0.3, kind == 6 ? 0.0 : 0.5};
+  const double stiffness = 8.0 * c.coeff.effective_shear_modulus * std::sqrt(radius_i * radius_j / (radius_i + radius_j) * overlap);
+  const Vec random_force = {unit(rng), unit(rng), unit(rng)};
+  const Vec along = dot(random_force, direction) * direction;
+  Vec tangential = 1e-3 * (random_force - along);
+  double previous = stiffness * (kind == 2 ? 1.2 : 0.9);
+  if (kind == 0) {
+    tangential = {0.0, 0.0, 0.0};
+    previous = 0.0;
+  }
+  if (kind == 5) tangential = 1e-3 * direction;    // along n: all of it is lost
+  c.history = {tangential, previous};
+  return c;
+}
+
+void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total)
+{
+  std::mt19937_64 rng(42);
+  const double dt = 5e-8;
+  BatchParameters parameters;
+  parameters.dt = dt;
+  const double gradient[6] = {1e-2, -2e-2, 3e-2, 1e-3, -1e-3, 2e-3};
+  for (int k = 0; k < 6; k++) parameters.gradient[k] = affine ? gradient[k] : 0.0;
+  parameters.affine = affine;
+  parameters.rescale = rescale;
+  parameters.coulomb_total = coulomb_total;
+  LawOptions options;
+  options.rescale = rescale;
+  options.coulomb_total = coulomb_total;
+
+  static ContactBatch batch;
+  Case cases[BATCH];
+  const int n = BATCH - 3;    // not a multiple of the vector length
+  for (int k = 0; k < n; k++) {
+    const Case &c = cases[k] = random_case(rng, k % 7);
+    batch.dx[k] = c.delta.x;
+    batch.dy[k] = c.delta.y;
+    batch.dz[k] = c.delta.z;
+    batch.rsq[k] = c.delta.x * c.delta.x + c.delta.y * c.delta.y + c.delta.z * c.delta.z;
+    batch.ri[k] = c.grain_i.radius;
+    batch.rj[k] = c.grain_j.radius;
+    batch.mi[k] = c.grain_i.mass;
+    batch.mj[k] = c.grain_j.mass;
+    batch.dvx[k] = c.grain_i.velocity.x - c.grain_j.velocity.x;
+    batch.dvy[k] = c.grain_i.velocity.y - c.grain_j.velocity.y;
+    batch.dvz[k] = c.grain_i.velocity.z - c.grain_j.velocity.z;
+    batch.wix[k] = c.grain_i.spin.x;
+    batch.wiy[k] = c.grain_i.spin.y;
+    batch.wiz[k] = c.grain_i.spin.z;
+    batch.wjx[k] = c.grain_j.spin.x;
+    batch.wjy[k] = c.grain_j.spin.y;
+    batch.wjz[k] = c.grain_j.spin.z;
+    batch.modulus[k] = c.coeff.effective_modulus;
+    batch.shear_modulus[k] = c.coeff.effective_shear_modulus;
+    batch.friction[k] = c.coeff.friction;
+    batch.damping[k] = c.coeff.damping_ratio;
+    batch.tx[k] = c.history.tangential_force.x;
+    batch.ty[k] = c.history.tangential_force.y;
+    batch.tz[k] = c.history.tangential_force.z;
+    batch.kprev[k] = c.history.previous_tangential_stiffness;
+  }
+  batch_kernel<true, true, true>(&batch, 0, parameters);    // an empty batch does nothing
+  if (affine && rescale && coulomb_total) batch_kernel<true, true, true>(&batch, n, parameters);
+  else if (affine && rescale) batch_kernel<true, true, false>(&batch, n, parameters);
+  else if (affine && coulomb_total) batch_kernel<true, false, true>(&batch, n, parameters);
+  else if (affine) batch_kernel<true, false, false>(&batch, n, parameters);
+  else if (rescale && coulomb_total) batch_kernel<false, true, true>(&batch, n, parameters);
+  else if (rescale) batch_kernel<false, true, false>(&batch, n, parameters);
+  else if (coulomb_total) batch_kernel<false, false, true>(&batch, n, parameters);
+  else batch_kernel<false, false, false>(&batch, n, parameters);
+
+  int sliding = 0, scaled_down = 0;
+  for (int k = 0; k < n; k++) {
+    Case c = cases[k];
+    const double rsq = batch.rsq[k];
+    const double distance = std::sqrt(rsq);
+    const Vec d = c.delta;
+    const Vec affine_velocity = affine
+        ? Vec{gradient[0] * d.x + gradient[5] * d.y + gradient[4] * d.z, gradient[1] * d.y + gradient[3] * d.z,
+              gradient[2] * d.z}
+        : Vec{0.0, 0.0, 0.0};
+    const ContactState state = contact_state(d, distance, c.grain_i, c.grain_j, affine_velocity);
+    const double previous = c.history.previous_tangential_stiffness;
+    const ContactForce force = evaluate_contact(c.coeff, options, state, dt, c.history, true);
+    const GrainLoads loads = grain_loads(state, force);
+    sliding += force.sliding;
+    scaled_down += force.tangential_stiffness < previous;
+    SCOPED_TRACE("contact " + std::to_string(k) + " kind " + std::to_string(k % 7));
+    EXPECT_EQ(batch.tx[k], c.history.tangential_force.x);
+    EXPECT_EQ(batch.ty[k], c.history.tangential_force.y);
+    EXPECT_EQ(batch.tz[k], c.history.tangential_force.z);
+    EXPECT_EQ(batch.kprev[k], c.history.previous_tangential_stiffness);
+    EXPECT_EQ(batch.fx[k], loads.force_on_i.x);
+    EXPECT_EQ(batch.fy[k], loads.force_on_i.y);
+    EXPECT_EQ(batch.fz[k], loads.force_on_i.z);
+    EXPECT_EQ(batch.tix[k], loads.torque_on_i.x);
+    EXPECT_EQ(batch.tiy[k], loads.torque_on_i.y);
+    EXPECT_EQ(batch.tiz[k], loads.torque_on_i.z);
+    EXPECT_EQ(batch.tjx[k], loads.torque_on_j.x);
+    EXPECT_EQ(batch.tjy[k], loads.torque_on_j.y);
+    EXPECT_EQ(batch.tjz[k], loads.torque_on_j.z);
+    EXPECT_EQ(batch.nx[k], state.normal.x);
+    EXPECT_EQ(batch.ny[k], state.normal.y);
+    EXPECT_EQ(batch.nz[k], state.normal.z);
+    EXPECT_EQ(batch.overlap[k], state.overlap);
+    EXPECT_EQ(batch.distance[k], distance);
+    EXPECT_EQ(batch.contact_radius[k], force.contact_radius);
+    EXPECT_EQ(batch.normal_force[k], force.normal_force);
+  }
+  EXPECT_GT(sliding, 0);
+  EXPECT_GT(scaled_down, 0);
+}
+
+}    // namespace
+
+TEST(ContactBatch, EqualsScalarLaw) { expect_same_as_scalar_law(false, true, false); }
+TEST(ContactBatch, EqualsScalarLawAffine) { expect_same_as_scalar_law(true, true, false); }
+TEST(ContactBatch, EqualsScalarLawNoRescale) { expect_same_as_scalar_law(false, false, false); }
+TEST(ContactBatch, EqualsScalarLawCoulombTotal) { expect_same_as_scalar_law(true, true, true); }
+TEST(ContactBatch, EqualsScalarLawAllOptions)
+{
+  for (int flags = 0; flags < 8; flags++) expect_same_as_scalar_law(flags & 4, flags & 2, flags & 1);
+}
