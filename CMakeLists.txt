@@ -44,7 +44,9 @@ function(isopack_lammps_target target)
     OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
   target_link_libraries(${target} PRIVATE MPI::MPI_CXX)
   # sqrt without the errno branch: the contact loop is bound by square roots and divisions
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter -fno-math-errno)
+  # -fopenmp-simd everywhere: pair_gran_hertz_mindlin.h brings the batch kernel's pragma to every
+  # file that includes it (no other file has one).
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter -fno-math-errno -fopenmp-simd)
 endfunction()
 isopack_lammps_target(isopack_styles)
 # The batched contact loop of gran/hertz/mindlin: `#pragma omp simd` (no OpenMP runtime), and

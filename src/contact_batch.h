@@ -29,6 +29,7 @@ struct alignas(64) ContactBatch {
   // out
   double fx[BATCH], fy[BATCH], fz[BATCH];
   double tix[BATCH], tiy[BATCH], tiz[BATCH], tjx[BATCH], tjy[BATCH], tjz[BATCH];
+  // only with BatchParameters::contact_outputs
   double nx[BATCH], ny[BATCH], nz[BATCH], overlap[BATCH], distance[BATCH], contact_radius[BATCH],
       normal_force[BATCH];
   // bookkeeping
@@ -40,10 +41,17 @@ struct BatchParameters {
   double dt;
   double gradient[6];
   bool affine, rescale, coulomb_total;
+  // One set of coefficients for every contact (one type, or all type pairs alike): the kernel takes
+  // these instead of the per-contact arrays, which the gather then need not fill.
+  bool uniform_coefficients;
+  double modulus, shear_modulus, friction, damping;
+  // The normal, overlap, ... of each contact are for the tallies (energy, stiffness sums) alone: a
+  // step without them spares the stores.
+  bool contact_outputs;
 };
 
 // The options are template parameters: the vectoriser does not take a select on a loop invariant.
-template <bool affine, bool rescale, bool coulomb_total>
+template <bool affine, bool rescale, bool coulomb_total, bool uniform, bool outputs>
 inline __attribute__((always_inline)) void batch_kernel(ContactBatch *__restrict b, int n,
                                                         const BatchParameters &p)
 {
@@ -81,12 +89,12 @@ inline __attribute__((always_inline)) void batch_kernel(ContactBatch *__restrict
 
     // evaluate_contact()
     const double root_overlap_radius = std::sqrt(effective_radius * overlap);
-    const double modulus = b->modulus[k];
+    const double modulus = uniform ? p.modulus : b->modulus[k];
     const double normal_force = (4.0 / 3.0) * modulus * root_overlap_radius * overlap;
     const double normal_stiffness = 2.0 * modulus * root_overlap_radius;
-    const double tangential_stiffness = 8.0 * b->shear_modulus[k] * root_overlap_radius;
+    const double tangential_stiffness = 8.0 * (uniform ? p.shear_modulus : b->shear_modulus[k]) * root_overlap_radius;
     const double normal_velocity = rvx * nx + rvy * ny + rvz * nz;
-    const double zeta = b->damping[k];
+    const double zeta = uniform ? p.damping : b->damping[k];
     const double viscous_root = std::sqrt(effective_mass * normal_stiffness);
     const double viscous_force = zeta > 0.0 ? -2.0 * zeta * viscous_root * normal_velocity : 0.0;
 
@@ -128,7 +136,7 @@ inline __attribute__((always_inline)) void batch_kernel(ContactBatch *__restrict
 
     // Coulomb
     const double load = coulomb_total ? normal_force + viscous_force : normal_force;
-    const double limit = b->friction[k] * (load > 0.0 ? load : 0.0);
+    const double limit = (uniform ? p.friction : b->friction[k]) * (load > 0.0 ? load : 0.0);
     const double tsq = t1x * t1x + t1y * t1y + t1z * t1z;
     const bool sliding = tsq > limit * limit;
     const double cut = limit / std::sqrt(tsq);
@@ -153,13 +161,46 @@ inline __attribute__((always_inline)) void batch_kernel(ContactBatch *__restrict
     b->tjx[k] = lj * cx;
     b->tjy[k] = lj * cy;
     b->tjz[k] = lj * cz;
-    b->nx[k] = nx;
-    b->ny[k] = ny;
-    b->nz[k] = nz;
-    b->overlap[k] = overlap;
-    b->distance[k] = distance;
-    b->contact_radius[k] = root_overlap_radius;
-    b->normal_force[k] = normal_force;
+    if (outputs) {
+      b->nx[k] = nx;
+      b->ny[k] = ny;
+      b->nz[k] = nz;
+      b->overlap[k] = overlap;
+      b->distance[k] = distance;
+      b->contact_radius[k] = root_overlap_radius;
+      b->normal_force[k] = normal_force;
+    }
+  }
+}
+
+template <bool affine, bool rescale, bool coulomb_total>
+inline __attribute__((always_inline)) void batch_kernel(ContactBatch *__restrict b, int n,
+                                                        const BatchParameters &p)
+{
+  if (p.uniform_coefficients) {
+    if (p.contact_outputs) batch_kernel<affine, rescale, coulomb_total, true, true>(b, n, p);
+    else batch_kernel<affine, rescale, coulomb_total, true, false>(b, n, p);
+  } else {
+    if (p.contact_outputs) batch_kernel<affine, rescale, coulomb_total, false, true>(b, n, p);
+    else batch_kernel<affine, rescale, coulomb_total, false, false>(b, n, p);
+  }
+}
+
+// The run-time options select one of the instantiations; inlined, so that each target clone of
+// the caller gets its own vectorised copies.
+inline __attribute__((always_inline)) void evaluate_batch_kernel(ContactBatch *__restrict b, int n,
+                                                                 const BatchParameters &p)
+{
+  const int variant = (p.affine ? 4 : 0) + (p.rescale ? 2 : 0) + (p.coulomb_total ? 1 : 0);
+  switch (variant) {
+    case 0: batch_kernel<false, false, false>(b, n, p); break;
+    case 1: batch_kernel<false, false, true>(b, n, p); break;
+    case 2: batch_kernel<false, true, false>(b, n, p); break;
+    case 3: batch_kernel<false, true, true>(b, n, p); break;
+    case 4: batch_kernel<true, false, false>(b, n, p); break;
+    case 5: batch_kernel<true, false, true>(b, n, p); break;
+    case 6: batch_kernel<true, true, false>(b, n, p); break;
+    default: batch_kernel<true, true, true>(b, n, p); break;
   }
 }
 

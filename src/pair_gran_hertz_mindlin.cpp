@@ -46,7 +46,6 @@ namespace {
 using isopack::BATCH;
 using isopack::BatchParameters;
 using isopack::ContactBatch;
-using isopack::batch_kernel;
 
 // Dispatched at load time on the CPU (ifunc): SSE2 (any x86-64), AVX2 (x86-64-v3), AVX-512 (x86-64-v4).
 // -DISOPACK_NO_BATCH_CLONES builds only the one of the compiler flags.
@@ -59,17 +58,7 @@ using isopack::batch_kernel;
 ISOPACK_BATCH_CLONES
 void evaluate_batch(ContactBatch *__restrict b, int n, const BatchParameters &p)
 {
-  const int variant = (p.affine ? 4 : 0) + (p.rescale ? 2 : 0) + (p.coulomb_total ? 1 : 0);
-  switch (variant) {
-    case 0: batch_kernel<false, false, false>(b, n, p); break;
-    case 1: batch_kernel<false, false, true>(b, n, p); break;
-    case 2: batch_kernel<false, true, false>(b, n, p); break;
-    case 3: batch_kernel<false, true, true>(b, n, p); break;
-    case 4: batch_kernel<true, false, false>(b, n, p); break;
-    case 5: batch_kernel<true, false, true>(b, n, p); break;
-    case 6: batch_kernel<true, true, false>(b, n, p); break;
-    default: batch_kernel<true, true, true>(b, n, p); break;
-  }
+  isopack::evaluate_batch_kernel(b, n, p);
 }
 
 }    // namespace
@@ -78,7 +67,7 @@ PairGranHertzMindlin::PairGranHertzMindlin(LAMMPS *lmp) :
     Pair(lmp), affine_flag(1), youngs_pair(nullptr), poisson_pair(nullptr), mu_pair(nullptr),
     zeta_pair(nullptr), contact_coeffs(nullptr), dt(0.0), maxrad(nullptr), fix_history(nullptr),
     local_dissipation(0.0), record_contacts(false), records_timestep(-1), sum_stiffness(false),
-    stiffness_sums_timestep(-1), batch(nullptr)
+    stiffness_sums_timestep(-1)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -96,7 +85,6 @@ PairGranHertzMindlin::PairGranHertzMindlin(LAMMPS *lmp) :
 PairGranHertzMindlin::~PairGranHertzMindlin()
 {
   if (copymode) return;
-  delete static_cast<ContactBatch *>(batch);
   delete[] pvector;
   if (modify->get_fix_by_id(HISTORY_FIX_ID)) modify->delete_fix(HISTORY_FIX_ID);
   if (modify->get_fix_by_id(HISTORY_DUMMY_ID)) modify->delete_fix(HISTORY_DUMMY_ID);
@@ -289,18 +277,6 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
   ev_init(eflag, vflag);
   const bool advance = update->setupflag == 0;
 
-  double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
-  double **omega = atom->omega;
-  double **torque = atom->torque;
-  const double *radius = atom->radius;
-  const double *rmass = atom->rmass;
-  const int *type = atom->type;
-  const tagint *tag = atom->tag;
-  const int nlocal = atom->nlocal;
-  const int newton_pair = force->newton_pair;
-
   double gradient[6];
   affine_gradient(gradient);
   const bool affine = gradient[0] != 0.0 || gradient[1] != 0.0 || gradient[2] != 0.0 ||
@@ -315,172 +291,223 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
     stiffness_sums_timestep = update->ntimestep;
   }
 
-  const int inum = list->inum;
-  const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-  int **firsttouch = fix_history->firstflag;
-  double **firsthistory = fix_history->firstvalue;
+  // The batch kernel knows neither contact records nor the dissipation tally, and it always
+  // advances the history: the set-up evaluation and those runs keep the scalar law.
+  if (advance && !record_contacts && !options.track_dissipation) compute_batched(eflag, gradient, affine);
+  else compute_scalar(eflag, gradient, affine, advance);
 
-  if (advance && !record_contacts && !options.track_dissipation) {
-    if (!batch) batch = new ContactBatch;
-    ContactBatch &b = *static_cast<ContactBatch *>(batch);
-    BatchParameters parameters;
-    parameters.dt = dt;
-    for (int k = 0; k < 6; k++) parameters.gradient[k] = gradient[k];
-    parameters.affine = affine;
-    parameters.rescale = options.rescale;
-    parameters.coulomb_total = options.coulomb_total;
-    // LAMMPS's per-atom 2d arrays are contiguous: flat pointers spare the row loads and let the
-    // compiler know that the stores to f and torque touch nothing else.
-    const double *__restrict xf = x[0];
-    const double *__restrict vf = v[0];
-    const double *__restrict wf = omega[0];
-    double *__restrict ff = f[0];
-    double *__restrict tq = torque[0];
-    int count = 0;
-    auto flush = [&]() {
-      evaluate_batch(&b, count, parameters);
-      for (int k = 0; k < count; k++) {
-        const int i = b.i[k], j = b.j[k];
-        double *history_values = b.history[k];
-        history_values[0] = b.tx[k];
-        history_values[1] = b.ty[k];
-        history_values[2] = b.tz[k];
-        history_values[3] = b.kprev[k];
-        const double fx = b.fx[k], fy = b.fy[k], fz = b.fz[k];
-        ff[3 * i + 0] += fx;
-        ff[3 * i + 1] += fy;
-        ff[3 * i + 2] += fz;
-        tq[3 * i + 0] += b.tix[k];
-        tq[3 * i + 1] += b.tiy[k];
-        tq[3 * i + 2] += b.tiz[k];
-        if (newton_pair || j < nlocal) {
-          ff[3 * j + 0] -= fx;
-          ff[3 * j + 1] -= fy;
-          ff[3 * j + 2] -= fz;
-          tq[3 * j + 0] += b.tjx[k];
-          tq[3 * j + 1] += b.tjy[k];
-          tq[3 * j + 2] += b.tjz[k];
-        }
-        if (sum_stiffness && (newton_pair || j < nlocal || tag[i] < tag[j])) {
-          const double normal[3] = {b.nx[k], b.ny[k], b.nz[k]};
-          stiffness_sums.add_contact_radius(b.contact_radius[k], b.overlap[k], b.distance[k], normal);
-        }
-        if (evflag) {
-          double energy = 0.0;
-          if (eflag) {
-            isopack::ContactForce contact;
-            contact.normal_force = b.normal_force[k];
-            contact.tangential_force = {b.tx[k], b.ty[k], b.tz[k]};
-            contact.tangential_stiffness = b.kprev[k];
-            energy = isopack::contact_energy(contact, b.overlap[k]);
-          }
-          ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, fx, fy, fz, b.dx[k], b.dy[k], b.dz[k]);
-        }
+  pvector[0] = local_dissipation;
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+// Both loops must walk the neighbour list alike: a pair that has come apart loses its history
+// (as in pair granular), so that a later contact starts unloaded.
+template <class Touching>
+inline void PairGranHertzMindlin::for_each_touching_pair(int i, Touching &&touching)
+{
+  // LAMMPS's per-atom 2d arrays are contiguous: a flat pointer spares the row loads.
+  const double *__restrict xf = atom->x[0];
+  const double *radius = atom->radius;
+  const double xi = xf[3 * i + 0], yi = xf[3 * i + 1], zi = xf[3 * i + 2];
+  const double radius_i = radius[i];
+  int *touch = fix_history->firstflag[i];
+  double *all_history = fix_history->firstvalue[i];
+  const int *jlist = list->firstneigh[i];
+  const int jnum = list->numneigh[i];
+  for (int jj = 0; jj < jnum; jj++) {
+    const int j = jlist[jj] & NEIGHMASK;
+    const double delx = xi - xf[3 * j + 0];
+    const double dely = yi - xf[3 * j + 1];
+    const double delz = zi - xf[3 * j + 2];
+    const double rsq = delx * delx + dely * dely + delz * delz;
+    const double radsum = radius_i + radius[j];
+    double *history_values = &all_history[HISTORY_SIZE * jj];
+    if (rsq >= radsum * radsum) {
+      if (touch[jj]) {
+        touch[jj] = 0;
+        for (int m = 0; m < HISTORY_SIZE; m++) history_values[m] = 0.0;
       }
-      count = 0;
-    };
-    for (int ii = 0; ii < inum; ii++) {
-      const int i = ilist[ii];
-      const double xi = xf[3 * i + 0], yi = xf[3 * i + 1], zi = xf[3 * i + 2];
-      const double radius_i = radius[i];
-      const int itype = type[i];
-      int *touch = firsttouch[i];
-      double *all_history = firsthistory[i];
-      const int *jlist = firstneigh[i];
-      const int jnum = numneigh[i];
-      const isopack::ContactCoefficients *coeff_i = contact_coeffs[itype];
-      for (int jj = 0; jj < jnum; jj++) {
-        const int j = jlist[jj] & NEIGHMASK;
-        const double delx = xi - xf[3 * j + 0];
-        const double dely = yi - xf[3 * j + 1];
-        const double delz = zi - xf[3 * j + 2];
-        const double rsq = delx * delx + dely * dely + delz * delz;
-        const double radius_j = radius[j];
-        const double radsum = radius_i + radius_j;
-        double *history_values = &all_history[HISTORY_SIZE * jj];
-        if (rsq >= radsum * radsum) {
-          if (touch[jj]) {
-            touch[jj] = 0;
-            for (int m = 0; m < HISTORY_SIZE; m++) history_values[m] = 0.0;
-          }
-          continue;
-        }
-        touch[jj] = 1;
-        const int k = count++;
-        b.i[k] = i;
-        b.j[k] = j;
-        b.history[k] = history_values;
-        b.dx[k] = delx;
-        b.dy[k] = dely;
-        b.dz[k] = delz;
-        b.rsq[k] = rsq;
-        b.ri[k] = radius_i;
-        b.rj[k] = radius_j;
-        b.mi[k] = rmass[i];
-        b.mj[k] = rmass[j];
-        b.dvx[k] = vf[3 * i + 0] - vf[3 * j + 0];
-        b.dvy[k] = vf[3 * i + 1] - vf[3 * j + 1];
-        b.dvz[k] = vf[3 * i + 2] - vf[3 * j + 2];
-        b.wix[k] = wf[3 * i + 0];
-        b.wiy[k] = wf[3 * i + 1];
-        b.wiz[k] = wf[3 * i + 2];
-        b.wjx[k] = wf[3 * j + 0];
-        b.wjy[k] = wf[3 * j + 1];
-        b.wjz[k] = wf[3 * j + 2];
-        const isopack::ContactCoefficients &c = coeff_i[type[j]];
-        b.modulus[k] = c.effective_modulus;
-        b.shear_modulus[k] = c.effective_shear_modulus;
-        b.friction[k] = c.friction;
-        b.damping[k] = c.damping_ratio;
-        b.tx[k] = history_values[0];
-        b.ty[k] = history_values[1];
-        b.tz[k] = history_values[2];
-        b.kprev[k] = history_values[3];
-        if (count == BATCH) flush();
-      }
+      continue;
     }
-    if (count) flush();
-    pvector[0] = local_dissipation;
-    if (vflag_fdotr) virial_fdotr_compute();
-    return;
+    touch[jj] = 1;
+    touching(j, delx, dely, delz, rsq, history_values);
   }
+}
 
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
-    const double radius_i = radius[i];
+namespace {
+// Forces obey Newton's third law, torques do not (two lever arms). With newton off, a ghost j gets
+// nothing here: its owner evaluates the pair again.
+inline void add_pair_loads(double *__restrict f, double *__restrict torque, int i, int j, bool to_j,
+                           const double *force, const double *torque_i, const double *torque_j)
+{
+  for (int d = 0; d < 3; d++) {
+    f[3 * i + d] += force[d];
+    torque[3 * i + d] += torque_i[d];
+  }
+  if (!to_j) return;
+  for (int d = 0; d < 3; d++) {
+    f[3 * j + d] -= force[d];
+    torque[3 * j + d] += torque_j[d];
+  }
+}
+}    // namespace
+
+void PairGranHertzMindlin::compute_batched(int eflag, const double *gradient, bool affine)
+{
+  if (!batch) batch = std::make_unique<ContactBatch>();
+  batch_parameters.dt = dt;
+  for (int k = 0; k < 6; k++) batch_parameters.gradient[k] = gradient[k];
+  batch_parameters.affine = affine;
+  batch_parameters.rescale = options.rescale;
+  batch_parameters.coulomb_total = options.coulomb_total;
+  batch_parameters.uniform_coefficients = uniform_coefficients();
+  batch_parameters.contact_outputs = sum_stiffness || eflag;
+  const isopack::ContactCoefficients &c = contact_coeffs[1][1];
+  batch_parameters.modulus = c.effective_modulus;
+  batch_parameters.shear_modulus = c.effective_shear_modulus;
+  batch_parameters.friction = c.friction;
+  batch_parameters.damping = c.damping_ratio;
+
+  int count = 0;
+  for (int ii = 0; ii < list->inum; ii++) count = gather_touching_pairs(list->ilist[ii], count, eflag);
+  if (count) flush_batch(count, eflag);
+}
+
+bool PairGranHertzMindlin::uniform_coefficients() const
+{
+  const isopack::ContactCoefficients &first = contact_coeffs[1][1];
+  for (int i = 1; i <= atom->ntypes; i++) {
+    for (int j = i; j <= atom->ntypes; j++) {
+      const isopack::ContactCoefficients &c = contact_coeffs[i][j];
+      if (c.effective_modulus != first.effective_modulus || c.effective_shear_modulus != first.effective_shear_modulus ||
+          c.friction != first.friction || c.damping_ratio != first.damping_ratio)
+        return false;
+    }
+  }
+  return true;
+}
+
+// Appends the touching pairs of atom i to the batch (filled up to `count`), evaluating and emptying
+// it whenever it is full; returns the new fill.
+int PairGranHertzMindlin::gather_touching_pairs(int i, int count, int eflag)
+{
+  ContactBatch &b = *batch;
+  const double *__restrict vf = atom->v[0];
+  const double *__restrict wf = atom->omega[0];
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *type = atom->type;
+  const isopack::ContactCoefficients *coeff_i = contact_coeffs[type[i]];
+  const bool uniform = batch_parameters.uniform_coefficients;
+  for_each_touching_pair(i, [&](int j, double delx, double dely, double delz, double rsq, double *history) {
+    const int k = count++;
+    b.i[k] = i;
+    b.j[k] = j;
+    b.history[k] = history;
+    b.dx[k] = delx;
+    b.dy[k] = dely;
+    b.dz[k] = delz;
+    b.rsq[k] = rsq;
+    b.ri[k] = radius[i];
+    b.rj[k] = radius[j];
+    b.mi[k] = rmass[i];
+    b.mj[k] = rmass[j];
+    b.dvx[k] = vf[3 * i + 0] - vf[3 * j + 0];
+    b.dvy[k] = vf[3 * i + 1] - vf[3 * j + 1];
+    b.dvz[k] = vf[3 * i + 2] - vf[3 * j + 2];
+    b.wix[k] = wf[3 * i + 0];
+    b.wiy[k] = wf[3 * i + 1];
+    b.wiz[k] = wf[3 * i + 2];
+    b.wjx[k] = wf[3 * j + 0];
+    b.wjy[k] = wf[3 * j + 1];
+    b.wjz[k] = wf[3 * j + 2];
+    if (!uniform) {
+      const isopack::ContactCoefficients &c = coeff_i[type[j]];
+      b.modulus[k] = c.effective_modulus;
+      b.shear_modulus[k] = c.effective_shear_modulus;
+      b.friction[k] = c.friction;
+      b.damping[k] = c.damping_ratio;
+    }
+    b.tx[k] = history[0];
+    b.ty[k] = history[1];
+    b.tz[k] = history[2];
+    b.kprev[k] = history[3];
+    if (count == BATCH) {
+      flush_batch(count, eflag);
+      count = 0;
+    }
+  });
+  return count;
+}
+
+// Evaluates the batch and scatters its results in gather order, so that every sum on an atom is
+// accumulated in the order of the scalar loop (bitwise the same forces).
+void PairGranHertzMindlin::flush_batch(int count, int eflag)
+{
+  ContactBatch &b = *batch;
+  evaluate_batch(&b, count, batch_parameters);
+  double *f = atom->f[0];
+  double *torque = atom->torque[0];
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  for (int k = 0; k < count; k++) {
+    const int i = b.i[k], j = b.j[k];
+    double *history = b.history[k];
+    history[0] = b.tx[k];
+    history[1] = b.ty[k];
+    history[2] = b.tz[k];
+    history[3] = b.kprev[k];
+    const double force_on_i[3] = {b.fx[k], b.fy[k], b.fz[k]};
+    const double torque_on_i[3] = {b.tix[k], b.tiy[k], b.tiz[k]};
+    const double torque_on_j[3] = {b.tjx[k], b.tjy[k], b.tjz[k]};
+    add_pair_loads(f, torque, i, j, newton_pair || j < nlocal, force_on_i, torque_on_i, torque_on_j);
+    if (sum_stiffness || evflag) tally_batch_entry(k, eflag);
+  }
+}
+
+void PairGranHertzMindlin::tally_batch_entry(int k, int eflag)
+{
+  const ContactBatch &b = *batch;
+  const int i = b.i[k], j = b.j[k];
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const tagint *tag = atom->tag;
+  if (sum_stiffness && (newton_pair || j < nlocal || tag[i] < tag[j])) {
+    const double normal[3] = {b.nx[k], b.ny[k], b.nz[k]};
+    stiffness_sums.add_contact_radius(b.contact_radius[k], b.overlap[k], b.distance[k], normal);
+  }
+  if (!evflag) return;
+  double energy = 0.0;
+  if (eflag) {
+    isopack::ContactForce contact;
+    contact.normal_force = b.normal_force[k];
+    contact.tangential_force = {b.tx[k], b.ty[k], b.tz[k]};
+    contact.tangential_stiffness = b.kprev[k];
+    energy = isopack::contact_energy(contact, b.overlap[k]);
+  }
+  ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, b.fx[k], b.fy[k], b.fz[k], b.dx[k], b.dy[k], b.dz[k]);
+}
+
+void PairGranHertzMindlin::compute_scalar(int eflag, const double *gradient, bool affine, bool advance)
+{
+  double **v = atom->v;
+  double **omega = atom->omega;
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
     const int itype = type[i];
-    int *touch = firsttouch[i];
-    double *all_history = firsthistory[i];
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double delx = xi - x[j][0];
-      const double dely = yi - x[j][1];
-      const double delz = zi - x[j][2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      const double radius_j = radius[j];
-      const double radsum = radius_i + radius_j;
-      double *history_values = &all_history[HISTORY_SIZE * jj];
-
-      if (rsq >= radsum * radsum) {
-        if (touch[jj]) {
-          touch[jj] = 0;
-          for (int m = 0; m < HISTORY_SIZE; m++) history_values[m] = 0.0;
-        }
-        continue;
-      }
-      touch[jj] = 1;
-
+    for_each_touching_pair(i, [&](int j, double delx, double dely, double delz, double rsq, double *history_values) {
       const double distance = std::sqrt(rsq);
       const isopack::Grain grain_i = {{v[i][0], v[i][1], v[i][2]}, {omega[i][0], omega[i][1], omega[i][2]},
-                                      radius_i, rmass[i]};
+                                      radius[i], rmass[i]};
       const isopack::Grain grain_j = {{v[j][0], v[j][1], v[j][2]}, {omega[j][0], omega[j][1], omega[j][2]},
-                                      radius_j, rmass[j]};
+                                      radius[j], rmass[j]};
       const Vec affine_velocity = affine
           ? Vec{gradient[0] * delx + gradient[5] * dely + gradient[4] * delz,
                 gradient[1] * dely + gradient[3] * delz, gradient[2] * delz}
@@ -495,20 +522,11 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
 
       const isopack::GrainLoads loads = isopack::grain_loads(state, contact);
       const Vec total = loads.force_on_i;
-      f[i][0] += total.x;
-      f[i][1] += total.y;
-      f[i][2] += total.z;
-      torque[i][0] += loads.torque_on_i.x;
-      torque[i][1] += loads.torque_on_i.y;
-      torque[i][2] += loads.torque_on_i.z;
-      if (newton_pair || j < nlocal) {
-        f[j][0] -= total.x;
-        f[j][1] -= total.y;
-        f[j][2] -= total.z;
-        torque[j][0] += loads.torque_on_j.x;
-        torque[j][1] += loads.torque_on_j.y;
-        torque[j][2] += loads.torque_on_j.z;
-      }
+      const double force_on_i[3] = {total.x, total.y, total.z};
+      const double torque_on_i[3] = {loads.torque_on_i.x, loads.torque_on_i.y, loads.torque_on_i.z};
+      const double torque_on_j[3] = {loads.torque_on_j.x, loads.torque_on_j.y, loads.torque_on_j.z};
+      add_pair_loads(atom->f[0], atom->torque[0], i, j, newton_pair || j < nlocal, force_on_i, torque_on_i,
+                     torque_on_j);
 
       const bool counted = newton_pair || j < nlocal || tag[i] < tag[j];
       if (sum_stiffness && counted) {
@@ -521,11 +539,8 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
       const double energy = eflag || record_contacts ? isopack::contact_energy(contact, state.overlap) : 0.0;
       if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, total.x, total.y, total.z, delx, dely, delz);
       if (record_contacts) record_contact(i, j, tag, counted, state, contact, energy);
-    }
+    });
   }
-
-  pvector[0] = local_dissipation;
-  if (vflag_fdotr) virial_fdotr_compute();
 }
 
 void PairGranHertzMindlin::record_contact(int i, int j, const tagint *tag, bool counted,

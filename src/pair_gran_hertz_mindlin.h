@@ -15,9 +15,11 @@ PairStyle(gran/hertz/mindlin,PairGranHertzMindlin);
 #include "pair.h"
 
 #include "cell_controller.h"
+#include "contact_batch.h"
 #include "contact_law.h"
 #include "contact_record.h"
 
+#include <memory>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -89,9 +91,18 @@ class PairGranHertzMindlin : public Pair {
   bool sum_stiffness;
   isopack::AffineStiffnessSums stiffness_sums;
   bigint stiffness_sums_timestep;
-  void *batch;    // ContactBatch of the batched contact loop (pair_gran_hertz_mindlin.cpp)
+  // Made on the first batched step only: set-up runs and recording runs never need it.
+  std::unique_ptr<isopack::ContactBatch> batch;
+  isopack::BatchParameters batch_parameters;
 
   void allocate();
+  void compute_batched(int eflag, const double *gradient, bool affine);
+  void compute_scalar(int eflag, const double *gradient, bool affine, bool advance);
+  template <class Touching> void for_each_touching_pair(int i, Touching &&touching);
+  bool uniform_coefficients() const;
+  int gather_touching_pairs(int i, int count, int eflag);
+  void flush_batch(int count, int eflag);
+  void tally_batch_entry(int k, int eflag);
   void mix_coefficients(int i, int j);
   void affine_gradient(double *gradient) const;
   void record_contact(int i, int j, const tagint *tag, bool counted,

@@ -53,7 +53,14 @@ Case random_case(std::mt19937_64 &rng, int kind)
   return c;
 }
 
-void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total)
+void expect_equal(double x, double y, double z, const Vec &expected)
+{
+  EXPECT_EQ(x, expected.x);
+  EXPECT_EQ(y, expected.y);
+  EXPECT_EQ(z, expected.z);
+}
+
+void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bool uniform = false)
 {
   std::mt19937_64 rng(42);
   const double dt = 5e-8;
@@ -64,6 +71,8 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total)
   parameters.affine = affine;
   parameters.rescale = rescale;
   parameters.coulomb_total = coulomb_total;
+  parameters.uniform_coefficients = uniform;
+  parameters.contact_outputs = true;
   LawOptions options;
   options.rescale = rescale;
   options.coulomb_total = coulomb_total;
@@ -72,7 +81,16 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total)
   Case cases[BATCH];
   const int n = BATCH - 3;    // not a multiple of the vector length
   for (int k = 0; k < n; k++) {
-    const Case &c = cases[k] = random_case(rng, k % 7);
+    Case &c = cases[k] = random_case(rng, k % 7);
+    if (uniform) {
+      // the coefficients of the low-friction kind for all, so that contacts still slide
+      c.coeff.friction = 1e-4;
+      c.coeff.damping_ratio = 0.5;
+      parameters.modulus = c.coeff.effective_modulus;
+      parameters.shear_modulus = c.coeff.effective_shear_modulus;
+      parameters.friction = c.coeff.friction;
+      parameters.damping = c.coeff.damping_ratio;
+    }
     batch.dx[k] = c.delta.x;
     batch.dy[k] = c.delta.y;
     batch.dz[k] = c.delta.z;
@@ -94,20 +112,15 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total)
     batch.shear_modulus[k] = c.coeff.effective_shear_modulus;
     batch.friction[k] = c.coeff.friction;
     batch.damping[k] = c.coeff.damping_ratio;
+    // the kernel must then not read the per-contact arrays
+    if (uniform) batch.modulus[k] = batch.shear_modulus[k] = batch.friction[k] = batch.damping[k] = NAN;
     batch.tx[k] = c.history.tangential_force.x;
     batch.ty[k] = c.history.tangential_force.y;
     batch.tz[k] = c.history.tangential_force.z;
     batch.kprev[k] = c.history.previous_tangential_stiffness;
   }
-  batch_kernel<true, true, true>(&batch, 0, parameters);    // an empty batch does nothing
-  if (affine && rescale && coulomb_total) batch_kernel<true, true, true>(&batch, n, parameters);
-  else if (affine && rescale) batch_kernel<true, true, false>(&batch, n, parameters);
-  else if (affine && coulomb_total) batch_kernel<true, false, true>(&batch, n, parameters);
-  else if (affine) batch_kernel<true, false, false>(&batch, n, parameters);
-  else if (rescale && coulomb_total) batch_kernel<false, true, true>(&batch, n, parameters);
-  else if (rescale) batch_kernel<false, true, false>(&batch, n, parameters);
-  else if (coulomb_total) batch_kernel<false, false, true>(&batch, n, parameters);
-  else batch_kernel<false, false, false>(&batch, n, parameters);
+  evaluate_batch_kernel(&batch, 0, parameters);    // an empty batch does nothing
+  evaluate_batch_kernel(&batch, n, parameters);
 
   int sliding = 0, scaled_down = 0;
   for (int k = 0; k < n; k++) {
@@ -126,22 +139,12 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total)
     sliding += force.sliding;
     scaled_down += force.tangential_stiffness < previous;
     SCOPED_TRACE("contact " + std::to_string(k) + " kind " + std::to_string(k % 7));
-    EXPECT_EQ(batch.tx[k], c.history.tangential_force.x);
-    EXPECT_EQ(batch.ty[k], c.history.tangential_force.y);
-    EXPECT_EQ(batch.tz[k], c.history.tangential_force.z);
+    expect_equal(batch.tx[k], batch.ty[k], batch.tz[k], c.history.tangential_force);
     EXPECT_EQ(batch.kprev[k], c.history.previous_tangential_stiffness);
-    EXPECT_EQ(batch.fx[k], loads.force_on_i.x);
-    EXPECT_EQ(batch.fy[k], loads.force_on_i.y);
-    EXPECT_EQ(batch.fz[k], loads.force_on_i.z);
-    EXPECT_EQ(batch.tix[k], loads.torque_on_i.x);
-    EXPECT_EQ(batch.tiy[k], loads.torque_on_i.y);
-    EXPECT_EQ(batch.tiz[k], loads.torque_on_i.z);
-    EXPECT_EQ(batch.tjx[k], loads.torque_on_j.x);
-    EXPECT_EQ(batch.tjy[k], loads.torque_on_j.y);
-    EXPECT_EQ(batch.tjz[k], loads.torque_on_j.z);
-    EXPECT_EQ(batch.nx[k], state.normal.x);
-    EXPECT_EQ(batch.ny[k], state.normal.y);
-    EXPECT_EQ(batch.nz[k], state.normal.z);
+    expect_equal(batch.fx[k], batch.fy[k], batch.fz[k], loads.force_on_i);
+    expect_equal(batch.tix[k], batch.tiy[k], batch.tiz[k], loads.torque_on_i);
+    expect_equal(batch.tjx[k], batch.tjy[k], batch.tjz[k], loads.torque_on_j);
+    expect_equal(batch.nx[k], batch.ny[k], batch.nz[k], state.normal);
     EXPECT_EQ(batch.overlap[k], state.overlap);
     EXPECT_EQ(batch.distance[k], distance);
     EXPECT_EQ(batch.contact_radius[k], force.contact_radius);
@@ -157,6 +160,10 @@ TEST(ContactBatch, EqualsScalarLaw) { expect_same_as_scalar_law(false, true, fal
 TEST(ContactBatch, EqualsScalarLawAffine) { expect_same_as_scalar_law(true, true, false); }
 TEST(ContactBatch, EqualsScalarLawNoRescale) { expect_same_as_scalar_law(false, false, false); }
 TEST(ContactBatch, EqualsScalarLawCoulombTotal) { expect_same_as_scalar_law(true, true, true); }
+TEST(ContactBatch, EqualsScalarLawUniformCoefficients)
+{
+  for (int flags = 0; flags < 8; flags++) expect_same_as_scalar_law(flags & 4, flags & 2, flags & 1, true);
+}
 TEST(ContactBatch, EqualsScalarLawAllOptions)
 {
   for (int flags = 0; flags < 8; flags++) expect_same_as_scalar_law(flags & 4, flags & 2, flags & 1);
