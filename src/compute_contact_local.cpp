@@ -22,6 +22,8 @@ ComputeContactLocal::ComputeContactLocal(LAMMPS *lmp, int narg, char **arg) :
 {
   if (narg != 3) error->all(FLERR, "compute contact/local takes no arguments; usage: compute ID group contact/local");
   local_flag = 1;
+  // the pair style records contacts only at the steps this compute is due (addstep/matchstep)
+  timeflag = 1;
   size_local_rows = 0;
   size_local_cols = NCOLUMNS;
 }
@@ -35,7 +37,7 @@ void ComputeContactLocal::init()
 {
   pair = dynamic_cast<PairGranHertzMindlin *>(force->pair_match("gran/hertz/mindlin", 1));
   if (!pair) error->all(FLERR, "compute contact/local requires pair_style gran/hertz/mindlin");
-  pair->request_contact_records();
+  pair->request_contact_records(id);
 }
 
 void ComputeContactLocal::grow(int nrows)
@@ -53,7 +55,8 @@ void ComputeContactLocal::compute_local()
   if (pair->contact_records_timestep() != update->ntimestep)
     error->all(FLERR,
                "compute contact/local: contacts were last recorded at step {}, not at the current step {}; "
-               "evaluate the pair style first (e.g. run 0)",
+               "evaluate the pair style first (e.g. run 0); during a run, use it from output or a fix that "
+               "schedules its steps (thermo, dump, fix ave/time, fix halt, fix print)",
                pair->contact_records_timestep(), update->ntimestep);
   const int *mask = atom->mask;
   const auto &records = pair->contact_records();

@@ -63,6 +63,8 @@ ComputePacking::ComputePacking(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "compute packing requires atom attributes radius and rmass (atom_style sphere)");
 
   vector_flag = 1;
+  // the pair style records contacts only at the steps this compute is due (addstep/matchstep)
+  timeflag = 1;
   size_vector = isopack::PackingMetrics::size;
   extvector = 0;
   vector = new double[size_vector];
@@ -82,7 +84,7 @@ void ComputePacking::init()
 {
   pair = dynamic_cast<PairGranHertzMindlin *>(force->pair_match("gran/hertz/mindlin", 1));
   if (!pair) error->all(FLERR, "compute packing requires pair_style gran/hertz/mindlin");
-  pair->request_contact_records();
+  pair->request_contact_records(id);
   if (!pressure_variable.empty()) {
     pressure_variable_index = input->variable->find(pressure_variable.c_str());
     if (pressure_variable_index < 0)
@@ -97,7 +99,8 @@ void ComputePacking::require_current_records()
   if (pair->contact_records_timestep() != update->ntimestep)
     error->all(FLERR,
                "compute packing: contacts were last recorded at step {}, not at the current step {}; "
-               "evaluate the pair style first (e.g. run 0)",
+               "evaluate the pair style first (e.g. run 0); during a run, use it from output or a fix that "
+               "schedules its steps (thermo, dump, fix ave/time, fix halt, fix print)",
                pair->contact_records_timestep(), update->ntimestep);
 }
 

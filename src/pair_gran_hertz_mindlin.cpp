@@ -10,6 +10,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "compute.h"
 #include "domain.h"
 #include "error.h"
 #include "fix_dummy.h"
@@ -66,7 +67,7 @@ void evaluate_batch(ContactBatch *__restrict b, int n, const BatchParameters &p)
 PairGranHertzMindlin::PairGranHertzMindlin(LAMMPS *lmp) :
     Pair(lmp), affine_flag(1), youngs_pair(nullptr), poisson_pair(nullptr), mu_pair(nullptr),
     zeta_pair(nullptr), contact_coeffs(nullptr), dt(0.0), maxrad(nullptr), fix_history(nullptr),
-    local_dissipation(0.0), record_contacts(false), records_timestep(-1), sum_stiffness(false),
+    local_dissipation(0.0), recording(false), records_timestep(-1), sum_stiffness(false),
     stiffness_sums_timestep(-1)
 {
   single_enable = 0;
@@ -272,6 +273,25 @@ void PairGranHertzMindlin::affine_gradient(double *gradient) const
 
 /* ---------------------------------------------------------------------- */
 
+void PairGranHertzMindlin::request_contact_records(const std::string &compute_id)
+{
+  for (const auto &id : record_requesters)
+    if (id == compute_id) return;
+  record_requesters.push_back(compute_id);
+}
+
+bool PairGranHertzMindlin::contact_records_wanted() const
+{
+  if (record_requesters.empty()) return false;
+  // the last step too, so that a compute read after a run (library, Python) is current
+  if (update->setupflag || update->ntimestep == update->laststep) return true;
+  for (const auto &id : record_requesters) {
+    Compute *requester = modify->get_compute_by_id(id);
+    if (requester && requester->matchstep(update->ntimestep)) return true;
+  }
+  return false;
+}
+
 void PairGranHertzMindlin::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
@@ -282,7 +302,8 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
   const bool affine = gradient[0] != 0.0 || gradient[1] != 0.0 || gradient[2] != 0.0 ||
       gradient[3] != 0.0 || gradient[4] != 0.0 || gradient[5] != 0.0;
 
-  if (record_contacts) {
+  recording = contact_records_wanted();
+  if (recording) {
     records.clear();
     records_timestep = update->ntimestep;
   }
@@ -293,7 +314,7 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
 
   // The batch kernel knows neither contact records nor the dissipation tally, and it always
   // advances the history: the set-up evaluation and those runs keep the scalar law.
-  if (advance && !record_contacts && !options.track_dissipation) compute_batched(eflag, gradient, affine);
+  if (advance && !recording && !options.track_dissipation) compute_batched(eflag, gradient, affine);
   else compute_scalar(eflag, gradient, affine, advance);
 
   pvector[0] = local_dissipation;
@@ -536,9 +557,9 @@ void PairGranHertzMindlin::compute_scalar(int eflag, const double *gradient, boo
       if (options.track_dissipation && advance && counted)
         local_dissipation += contact.dissipation_rate * dt + contact.stiffness_loss;
 
-      const double energy = eflag || record_contacts ? isopack::contact_energy(contact, state.overlap) : 0.0;
+      const double energy = eflag || recording ? isopack::contact_energy(contact, state.overlap) : 0.0;
       if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, total.x, total.y, total.z, delx, dely, delz);
-      if (record_contacts) record_contact(i, j, tag, counted, state, contact, energy);
+      if (recording) record_contact(i, j, tag, counted, state, contact, energy);
     });
   }
 }

@@ -20,6 +20,7 @@ PairStyle(gran/hertz/mindlin,PairGranHertzMindlin);
 #include "contact_record.h"
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -46,8 +47,11 @@ class PairGranHertzMindlin : public Pair {
   void *extract(const char *, int &) override;
 
   // ---- measurement interface (compute packing, compute contact/local) ----
-  // A compute calls this in its init(); from then on every force evaluation records its contacts.
-  void request_contact_records() { record_contacts = true; }
+  // A compute calls this in its init() with its ID and sets its timeflag. The contacts are then
+  // recorded at every set-up evaluation, at the last step of a run and at the steps that compute is due (LAMMPS's
+  // addstep/matchstep, which thermo, dumps, fix ave/*, fix halt, ... use); other steps take the
+  // batched loop, which keeps no records.
+  void request_contact_records(const std::string &compute_id);
   const std::vector<isopack::ContactRecord> &contact_records() const { return records; }
   bigint contact_records_timestep() const { return records_timestep; }
   const isopack::ContactCoefficients &coefficients(int itype, int jtype) const
@@ -85,7 +89,8 @@ class PairGranHertzMindlin : public Pair {
   FixNeighHistory *fix_history;
 
   double local_dissipation;    // this rank's share, each contact counted once
-  bool record_contacts;
+  std::vector<std::string> record_requesters;    // IDs of the computes that read the records
+  bool recording;                                // this force evaluation records its contacts
   std::vector<isopack::ContactRecord> records;
   bigint records_timestep;
   bool sum_stiffness;
@@ -95,6 +100,7 @@ class PairGranHertzMindlin : public Pair {
   std::unique_ptr<isopack::ContactBatch> batch;
   isopack::BatchParameters batch_parameters;
 
+  bool contact_records_wanted() const;
   void allocate();
   void compute_batched(int eflag, const double *gradient, bool affine);
   void compute_scalar(int eflag, const double *gradient, bool affine, bool advance);

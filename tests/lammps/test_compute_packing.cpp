@@ -378,6 +378,29 @@ TEST(ComputePacking, OneRankEqualsTwoRanks)
   });
 }
 
+// The pair style records contacts, with the scalar law, only at the steps a compute is due (and
+// set-up and the last step); the steps between run its batched loop. Sampled at every step or only
+// by thermo, the run must be the same bit for bit, and so must the measurements at its end.
+TEST(ComputePacking, RecordingOnlyAtScheduledStepsChangesNothing)
+{
+  const std::string data = isopack_test::temp_path("random.data");
+  auto run = [&](const std::string &sampling, std::map<long, std::array<double, 3>> &positions) {
+    LammpsSession s;
+    write_random_data(s, data, 100, 0.63, 11);
+    s.commands(setup("on") + "read_data " + data + "\n" + material() +
+               "fix 1 all nve/sphere\nfix 2 all viscous 0.05\ntimestep 3e-8\n"
+               "compute p all packing\ncompute per all packing\n" + sampling +
+               "thermo_style custom step pe c_p[1]\nthermo 100\nrun 300 post no");
+    positions = s.gather_vec3("x");
+    return snapshot(s);
+  };
+  std::map<long, std::array<double, 3>> every_step_x, thermo_only_x;
+  const Snapshot every_step = run("fix sample all ave/time 1 1 1 c_p[2] c_p[3]\n", every_step_x);
+  const Snapshot thermo_only = run("", thermo_only_x);
+  EXPECT_EQ(every_step_x, thermo_only_x);
+  expect_same(every_step, thermo_only, 0.0);
+}
+
 TEST(ComputePacking, ErrorsNameTheProblem)
 {
   LammpsSession s;
