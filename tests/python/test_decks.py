@@ -121,17 +121,21 @@ def test_cycle_steps_up_then_back_down(assembled, tmp_path):
 def test_killed_cycle_resumes_from_its_last_complete_state(assembled, tmp_path):
     run_dir = str(tmp_path)
     variables = dict(series="A", dir=run_dir, start=os.path.join(assembled, "states", "A-1-00-assemble.restart"),
-                     **dict(CYCLE, Pmax=1e5), **QUICK)
+                     **dict(CYCLE, Pmax=1e6), **QUICK)
+    # 1e4 -> 1e6 Pa and back in half decades: 4 states up, 4 down, enough left after the first to be
+    # killed in the middle however fast the steps are
+    expected = ["A-1-00-assemble"] + [f"A-1-{k:02d}-up" for k in range(1, 5)] + \
+        [f"A-1-{k:02d}-down" for k in range(5, 9)]
     command = runner.deck_command("cycle.lmp", variables, os.path.join(run_dir, "killed.log"))
     first_up = os.path.join(run_dir, "states", "A-1-01-up.row")
     with subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) as proc:
         deadline = time.time() + 120
         while not os.path.exists(first_up) and proc.poll() is None and time.time() < deadline:
-            time.sleep(0.05)
+            time.sleep(0.01)
         proc.send_signal(signal.SIGKILL)
     assert os.path.exists(first_up), "the cycle did not record its first state"
     done_before = sorted(name for name in os.listdir(os.path.join(run_dir, "states")) if name.endswith(".row"))
-    assert "A-1-04-down.row" not in done_before, "the cycle ended before it was killed: nothing to resume"
+    assert expected[-1] + ".row" not in done_before, "the cycle ended before it was killed: nothing to resume"
     with open(first_up) as handle:
         first_row = handle.read()
 
@@ -142,8 +146,7 @@ def test_killed_cycle_resumes_from_its_last_complete_state(assembled, tmp_path):
         assert handle.read() == first_row    # a complete state is never rewritten
     runner.rebuild_summary(run_dir)
     rows = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
-    assert [r["state"] for r in rows] == ["A-1-00-assemble", "A-1-01-up", "A-1-02-up", "A-1-03-down",
-                                         "A-1-04-down"]
+    assert [r["state"] for r in rows] == expected
     assert all(r["equilibrated"] == 1.0 for r in rows)
     # the deck's own appended table holds each state once as well
     with open(os.path.join(run_dir, "summary.tsv")) as handle:
