@@ -380,14 +380,15 @@ TEST(ComputePacking, OneRankEqualsTwoRanks)
 
 // The pair style records contacts, with the scalar law, only at the steps a compute is due (and
 // set-up and the last step); the steps between run its batched loop. Sampled at every step or only
-// by thermo, the run must be the same bit for bit, and so must the measurements at its end.
-TEST(ComputePacking, RecordingOnlyAtScheduledStepsChangesNothing)
+// by thermo, the run must be the same bit for bit, and so must the measurements at its end: with one
+// material (the batched loop then takes the coefficients as scalars) and with two (per contact).
+void expect_recording_changes_nothing(const std::string &materials, const std::string &types)
 {
   const std::string data = isopack_test::temp_path("random.data");
   auto run = [&](const std::string &sampling, std::map<long, std::array<double, 3>> &positions) {
     LammpsSession s;
     write_random_data(s, data, 100, 0.63, 11);
-    s.commands(setup("on") + "read_data " + data + "\n" + material() +
+    s.commands(setup("on") + "read_data " + data + types + "\n" + materials +
                "fix 1 all nve/sphere\nfix 2 all viscous 0.05\ntimestep 3e-8\n"
                "compute p all packing\ncompute per all packing\n" + sampling +
                "thermo_style custom step pe c_p[1]\nthermo 100\nrun 300 post no");
@@ -399,6 +400,19 @@ TEST(ComputePacking, RecordingOnlyAtScheduledStepsChangesNothing)
   const Snapshot thermo_only = run("", thermo_only_x);
   EXPECT_EQ(every_step_x, thermo_only_x);
   expect_same(every_step, thermo_only, 0.0);
+}
+
+TEST(ComputePacking, RecordingOnlyAtScheduledStepsChangesNothing)
+{
+  expect_recording_changes_nothing(material(), "");
+}
+
+TEST(ComputePacking, RecordingOnlyAtScheduledStepsChangesNothingWithTwoMaterials)
+{
+  // type 2 softer and more frictional; I J mixed (E*, G*, geometric mu and zeta)
+  const std::string two = "pair_style gran/hertz/mindlin\npair_coeff 1 1 " + num(YOUNGS) + " " + num(POISSON) +
+      " " + num(FRICTION) + " 0.5\npair_coeff 2 2 " + num(0.5 * YOUNGS) + " 0.25 0.5 0.3\n";
+  expect_recording_changes_nothing(two, " extra/atom/types 1\nset atom 1*40 type 2");
 }
 
 TEST(ComputePacking, ErrorsNameTheProblem)
