@@ -114,6 +114,15 @@ double entry(LammpsSession &s, int index, const std::string &fix = "cell")
   return s.equal("f_" + fix + "[" + std::to_string(index) + "]");
 }
 
+// Frictional Hertz grains (dt from the contact time at `pressure`) under the cell fix `commands`
+// defines as ID cell, run to its equilibrium; true when it was reached.
+bool equilibrate(LammpsSession &s, double pressure, const std::string &commands)
+{
+  s.commands(material(0.3) + grains(0.05 * contact_time(pressure)) + commands);
+  run_to_equilibrium(s, 20000);
+  return s.equal("f_cell") == 1.0;
+}
+
 // A granular gas written as a data file by rank 0 (same atom IDs on every rank count): n beads at
 // solid fraction phi, random positions without overlap, random velocities and spins.
 void write_gas(const std::string &path, int n, double phi, unsigned seed)
@@ -209,10 +218,7 @@ TEST(PressQuasistatic, SimpleCubicCrystalEndsAtHertzSpacing)
   LammpsSession s;
   build_crystal(s, "sc", 3);
   const double pressure = 1e4;
-  s.commands(material(0.3) + grains(0.05 * contact_time(pressure)) + "fix cell all press/quasistatic iso " +
-             num(pressure));
-  run_to_equilibrium(s, 20000);
-  ASSERT_EQ(s.equal("f_cell"), 1.0);
+  ASSERT_TRUE(equilibrate(s, pressure, "fix cell all press/quasistatic iso " + num(pressure)));
   const double target[3] = {pressure, pressure, pressure};
   double spacing[3];
   simple_cubic_spacings(target, spacing);
@@ -232,10 +238,7 @@ TEST(PressQuasistatic, FccCrystalEndsAtHertzSpacing)
   LammpsSession s;
   build_crystal(s, "fcc", 2);
   const double pressure = 1e5;
-  s.commands(material(0.3) + grains(0.05 * contact_time(pressure)) + "fix cell all press/quasistatic iso " +
-             num(pressure));
-  run_to_equilibrium(s, 20000);
-  ASSERT_EQ(s.equal("f_cell"), 1.0);
+  ASSERT_TRUE(equilibrate(s, pressure, "fix cell all press/quasistatic iso " + num(pressure)));
   const double distance = fcc_distance(pressure);
   const double cell = std::sqrt(2.0) * distance;
   for (const char *side : {"lx", "ly", "lz"}) EXPECT_NEAR(s.equal(side) / 2.0, cell, 1e-6 * cell) << side;
@@ -247,10 +250,9 @@ TEST(PressQuasistatic, SimpleCubicCrystalUnderThreeStresses)
   LammpsSession s;
   build_crystal(s, "sc", 3);
   const double target[3] = {1e4, 2e4, 4e4};
-  s.commands(material(0.3) + grains(0.05 * contact_time(target[2])) + "variable sy equal " + num(target[1]) +
-             "\nfix cell all press/quasistatic x " + num(target[0]) + " y v_sy z " + num(target[2]));
-  run_to_equilibrium(s, 20000);
-  ASSERT_EQ(s.equal("f_cell"), 1.0);
+  ASSERT_TRUE(equilibrate(s, target[2], "variable sy equal " + num(target[1]) +
+                                             "\nfix cell all press/quasistatic x " + num(target[0]) +
+                                             " y v_sy z " + num(target[2])));
   double spacing[3];
   simple_cubic_spacings(target, spacing);
   const char *sides[3] = {"lx", "ly", "lz"};
@@ -271,10 +273,7 @@ TEST(PressQuasistatic, RateCapHoldsAtEveryStepWhenTargetChangesTenfold)
   LammpsSession s;
   build_crystal(s, "sc", 3);
   const double imax = 1e-3;
-  s.commands(material(0.3) + grains(0.05 * contact_time(1e5)) + "variable P equal 1e4\n"
-             "fix cell all press/quasistatic iso v_P imax " + num(imax));
-  run_to_equilibrium(s, 20000);
-  ASSERT_EQ(s.equal("f_cell"), 1.0);
+  ASSERT_TRUE(equilibrate(s, 1e5, "variable P equal 1e4\nfix cell all press/quasistatic iso v_P imax " + num(imax)));
 
   const std::string record = isopack_test::temp_path("rates.txt");
   s.command("fix record all ave/time 1 1 1 f_cell[4] f_cell[5] f_cell[6] f_cell[7] v_P file " + record +
@@ -425,10 +424,8 @@ TEST(PressQuasistatic, DecompressionOfAnAgitatedPackingWarnsThatTheNetworkBroke)
 {
   LammpsSession s;
   build_crystal(s, "fcc", 2);
-  s.commands(material(0.3) + grains(0.05 * contact_time(1e5)) + "variable P equal 1e5\nvariable I equal 1e-3\n"
-             "fix cell all press/quasistatic iso v_P imax v_I\n");
-  run_to_equilibrium(s, 20000);
-  ASSERT_EQ(s.equal("f_cell"), 1.0);
+  ASSERT_TRUE(equilibrate(s, 1e5, "variable P equal 1e5\nvariable I equal 1e-3\n"
+                                  "fix cell all press/quasistatic iso v_P imax v_I\n"));
   // a quasistatic decompression keeps the network
   s.command("variable P equal 1e4");
   run_to_equilibrium(s, 40000);
