@@ -52,12 +52,7 @@ void ComputeContactLocal::grow(int nrows)
 void ComputeContactLocal::compute_local()
 {
   invoked_local = update->ntimestep;
-  if (pair->contact_records_timestep() != update->ntimestep)
-    error->all(FLERR,
-               "compute contact/local: contacts were last recorded at step {}, not at the current step {}; "
-               "evaluate the pair style first (e.g. run 0); during a run, use it from output or a fix that "
-               "schedules its steps (thermo, dump, fix ave/time, fix halt, fix print)",
-               pair->contact_records_timestep(), update->ntimestep);
+  pair->require_current_records("compute contact/local");
   const int *mask = atom->mask;
   const auto &records = pair->contact_records();
   grow(static_cast<int>(records.size()));

@@ -94,16 +94,6 @@ void ComputePacking::init()
   }
 }
 
-void ComputePacking::require_current_records()
-{
-  if (pair->contact_records_timestep() != update->ntimestep)
-    error->all(FLERR,
-               "compute packing: contacts were last recorded at step {}, not at the current step {}; "
-               "evaluate the pair style first (e.g. run 0); during a run, use it from output or a fix that "
-               "schedules its steps (thermo, dump, fix ave/time, fix halt, fix print)",
-               pair->contact_records_timestep(), update->ntimestep);
-}
-
 bool ComputePacking::in_group(int i) const
 {
   return (atom->mask[i] & groupbit) != 0;
@@ -175,7 +165,7 @@ double ComputePacking::force_threshold(const std::vector<int> &record_index)
 
 void ComputePacking::measure()
 {
-  require_current_records();
+  pair->require_current_records("compute packing");
   const auto &records = pair->contact_records();
   std::vector<int> record_index;
   const auto contacts = selected_contacts(record_index);

@@ -50,7 +50,6 @@ class ComputePacking : public Compute {
   isopack::PackingMetrics metrics;
 
   void measure();
-  void require_current_records();
   bool in_group(int i) const;
   std::vector<isopack::ContactSample> selected_contacts(std::vector<int> &record_index);
   double force_threshold(const std::vector<int> &record_index);

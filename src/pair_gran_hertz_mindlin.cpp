@@ -280,6 +280,16 @@ void PairGranHertzMindlin::request_contact_records(const std::string &compute_id
   record_requesters.push_back(compute_id);
 }
 
+void PairGranHertzMindlin::require_current_records(const std::string &reader) const
+{
+  if (records_timestep != update->ntimestep)
+    error->all(FLERR,
+               "{}: contacts were last recorded at step {}, not at the current step {}; evaluate the pair "
+               "style first (e.g. run 0); during a run, use it from output or a fix that schedules its steps "
+               "(thermo, dump, fix ave/time, fix halt, fix print)",
+               reader, records_timestep, update->ntimestep);
+}
+
 bool PairGranHertzMindlin::contact_records_wanted() const
 {
   if (record_requesters.empty()) return false;

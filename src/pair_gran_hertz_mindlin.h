@@ -53,7 +53,8 @@ class PairGranHertzMindlin : public Pair {
   // batched loop, which keeps no records.
   void request_contact_records(const std::string &compute_id);
   const std::vector<isopack::ContactRecord> &contact_records() const { return records; }
-  bigint contact_records_timestep() const { return records_timestep; }
+  // An error, naming `reader` and what to do, when the records are not those of the current step.
+  void require_current_records(const std::string &reader) const;
   const isopack::ContactCoefficients &coefficients(int itype, int jtype) const
   {
     return contact_coeffs[itype][jtype];
