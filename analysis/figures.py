@@ -205,73 +205,69 @@ def fig09_z_two(analysis, out_dir):
                        "Fig. 9: z_II, rattlers pushed against the backbone")
 
 
-def fig10_z_prediction(analysis, out_dir):
+def prediction_figure(analysis, out_dir, stem, title, ylabel, draw_series, pressure=True):
+    """Figs. 10-13: per series, measured points and a dotted/dashed prediction (draw_series does both)."""
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     for series in analysis.series_names():
-        colour, marker = style(analysis, series)
+        draw_series(ax, series, *style(analysis, series))
+    if pressure:
+        pressure_axis(ax, analysis)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7)
+    return save(fig, out_dir, stem)
+
+
+def measured(ax, x, mean, std, colour, marker, label, **style_options):
+    ax.errorbar(x, mean, yerr=std, color=colour, marker=marker, linestyle="none", capsize=2, label=label,
+                **style_options)
+
+
+def fig10_z_prediction(analysis, out_dir):
+    def draw(ax, series, colour, marker):
         for name, pushed, face in (("z", False, colour), ("zII0", True, "none")):
+            label = f"{series} {'z' if name == 'z' else 'z_II(0)'}"
             p, mean, std = curves.curve(analysis, series, "up", curves.metric(name))
-            ax.errorbar(p, mean, yerr=std, color=colour, marker=marker, markerfacecolor=face, linestyle="none",
-                        capsize=2, label=f"{series} {'z' if name == 'z' else 'z_II(0)'} measured")
+            measured(ax, p, mean, std, colour, marker, f"{label} measured", markerfacecolor=face)
             prediction = curves.shrinking_prediction(analysis, series, pushed)
             ax.plot(prediction["P"], prediction["z"], color=colour, linestyle=":" if pushed else "--",
-                    label=f"{series} {'z' if name == 'z' else 'z_II(0)'} predicted")
-    pressure_axis(ax, analysis)
-    ax.set_ylabel("z")
-    ax.set_title("Fig. 10: z and z_II(0) on loading vs homogeneous shrinking", fontsize=9)
-    ax.legend(fontsize=7)
-    return save(fig, out_dir, "fig10_z_prediction")
+                    label=f"{label} predicted")
+    return prediction_figure(analysis, out_dir, "fig10_z_prediction",
+                             "Fig. 10: z and z_II(0) on loading vs homogeneous shrinking", "z", draw)
 
 
 def fig11_phi_prediction(analysis, out_dir):
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    for series in analysis.series_names():
-        colour, marker = style(analysis, series)
+    def draw(ax, series, colour, marker):
         p, mean, std = curves.curve(analysis, series, "up", curves.metric("phi"))
-        ax.errorbar(p, mean, yerr=std, color=colour, marker=marker, linestyle="none", capsize=2,
-                    label=f"{series} measured")
+        measured(ax, p, mean, std, colour, marker, f"{series} measured")
         prediction = curves.shrinking_prediction(analysis, series)
         ax.plot(prediction["P_pred"], prediction["phi"], color=colour, linestyle=":", label=f"{series} predicted")
-    pressure_axis(ax, analysis)
-    ax.set_ylabel(r"$\Phi$")
-    ax.set_title("Fig. 11: Phi on loading vs homogeneous shrinking", fontsize=9)
-    ax.legend(fontsize=7)
-    return save(fig, out_dir, "fig11_phi_prediction")
+    return prediction_figure(analysis, out_dir, "fig11_phi_prediction",
+                             "Fig. 11: Phi on loading vs homogeneous shrinking", r"$\Phi$", draw)
 
 
 def fig12_z_phi_unloading(analysis, out_dir):
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    for series in analysis.series_names():
-        colour, marker = style(analysis, series)
+    def draw(ax, series, colour, marker):
         phi = curves.curve(analysis, series, "down", curves.metric("phi"))
         z = curves.curve(analysis, series, "down", curves.metric("z"))
-        ax.errorbar(phi[1], z[1], xerr=phi[2], yerr=z[2], color=colour, marker=marker, linestyle="none",
-                    capsize=2, label=f"{series} measured")
+        measured(ax, phi[1], z[1], z[2], colour, marker, f"{series} measured", xerr=phi[2])
         prediction = curves.expansion_prediction(analysis, series)
         ax.plot(prediction["phi"], prediction["z"], color=colour, linestyle=":", label=f"{series} predicted")
-    ax.set_xlabel(r"$\Phi$")
-    ax.set_ylabel("z")
-    ax.set_title("Fig. 12: z vs Phi on unloading vs homogeneous expansion", fontsize=9)
-    ax.legend(fontsize=7)
-    return save(fig, out_dir, "fig12_z_phi_unloading")
+        ax.set_xlabel(r"$\Phi$")
+    return prediction_figure(analysis, out_dir, "fig12_z_phi_unloading",
+                             "Fig. 12: z vs Phi on unloading vs homogeneous expansion", "z", draw, pressure=False)
 
 
 def fig13_z_pressure_unloading(analysis, out_dir):
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    for series in analysis.series_names():
-        colour, marker = style(analysis, series)
+    def draw(ax, series, colour, marker):
         p, mean, std = curves.curve(analysis, series, "down", curves.metric("z"))
-        ax.errorbar(p, mean, yerr=std, color=colour, marker=marker, linestyle="none", capsize=2,
-                    label=f"{series} measured")
+        measured(ax, p, mean, std, colour, marker, f"{series} measured")
         prediction = curves.expansion_prediction(analysis, series)
         positive = prediction["P_pred"] > 0
         ax.plot(prediction["P_pred"][positive], prediction["z"][positive], color=colour, linestyle=":",
                 label=f"{series} predicted")
-    pressure_axis(ax, analysis)
-    ax.set_ylabel("z")
-    ax.set_title("Fig. 13: z vs P on unloading vs homogeneous expansion", fontsize=9)
-    ax.legend(fontsize=7)
-    return save(fig, out_dir, "fig13_z_pressure_unloading")
+    return prediction_figure(analysis, out_dir, "fig13_z_pressure_unloading",
+                             "Fig. 13: z vs P on unloading vs homogeneous expansion", "z", draw)
 
 
 FIGURES = {f.__name__: f for f in (fig01_phi, fig02_zstar_x0, fig03_cycles_A, fig04_Z2_M1_M2,
