@@ -12,29 +12,92 @@
 #define ISOPACK_CONTACT_BATCH_H
 
 #include <cmath>
+#include <cstring>
 
 namespace isopack {
 
 constexpr int BATCH = 64;    // contacts per batch
 
+// 16-byte moves (GCC/Clang vector extension; memcpy, so no alignment is assumed). The gather of
+// the touching pairs is bound by its stores: it writes pairs of values, half as many stores.
+typedef double DoublePair __attribute__((vector_size(16)));
+inline DoublePair load_pair(const double *from)
+{
+  DoublePair pair;
+  std::memcpy(&pair, from, sizeof pair);
+  return pair;
+}
+inline void store_pair(double *to, DoublePair pair)
+{
+  std::memcpy(to, &pair, sizeof pair);
+}
+
+// to[0..2] += sign * from[0..2] with one 16-byte and one 8-byte operation
+template <int sign> inline void add_to(double *to, const double *from)
+{
+  if (sign > 0) {
+    store_pair(to, load_pair(to) + load_pair(from));
+    to[2] += from[2];
+  } else {
+    store_pair(to, load_pair(to) - load_pair(from));
+    to[2] -= from[2];
+  }
+}
+
 struct alignas(64) ContactBatch {
-  // in
+  // in, records of four values (the kernel's loads de-interleave them)
+  double separation[BATCH][4];    // x_i - x_j, |x_i - x_j|^2
+  double velocity[BATCH][4];      // v_i - v_j (the fourth value is not used)
+  double grain_i[BATCH][4];       // omega_i, R_i
+  double grain_j[BATCH][4];       // omega_j, R_j
+  double mass[BATCH][2];          // m_i, m_j
+  double modulus[BATCH], shear_modulus[BATCH], friction[BATCH], damping[BATCH];
+  // in and out: the history, laid out as TangentialHistory stores it (T, previous K_T)
+  double history[BATCH][4];
+  // the law's loop reads and writes whole arrays: unpack_batch() and pack_outputs() convert
   double dx[BATCH], dy[BATCH], dz[BATCH], rsq[BATCH];
   double ri[BATCH], rj[BATCH], mi[BATCH], mj[BATCH];
   double dvx[BATCH], dvy[BATCH], dvz[BATCH];
   double wix[BATCH], wiy[BATCH], wiz[BATCH], wjx[BATCH], wjy[BATCH], wjz[BATCH];
-  double modulus[BATCH], shear_modulus[BATCH], friction[BATCH], damping[BATCH];
-  // in and out: the history
   double tx[BATCH], ty[BATCH], tz[BATCH], kprev[BATCH];
-  // out
+  // out, as arrays, and as records for the scatter (pack_loads(); the fourth value is not used)
   double fx[BATCH], fy[BATCH], fz[BATCH];
   double tix[BATCH], tiy[BATCH], tiz[BATCH], tjx[BATCH], tjy[BATCH], tjz[BATCH];
+  double force[BATCH][4], torque_i[BATCH][4], torque_j[BATCH][4];
   // only with BatchParameters::contact_outputs
   double nx[BATCH], ny[BATCH], nz[BATCH], overlap[BATCH], distance[BATCH], contact_radius[BATCH],
       normal_force[BATCH];
   // bookkeeping
   int i[BATCH], j[BATCH];
-  double *history[BATCH];
+  double *history_location[BATCH];
+
+  void set_separation(int k, double dx, double dy, double dz, double rsq)
+  {
+    store_pair(&separation[k][0], DoublePair{dx, dy});
+    store_pair(&separation[k][2], DoublePair{dz, rsq});
+  }
+  // v, omega: the three components of each grain
+  void set_grains(int k, const double *v_i, const double *v_j, const double *omega_i, const double *omega_j,
+                  double radius_i, double radius_j, double mass_i, double mass_j)
+  {
+    store_pair(&velocity[k][0], load_pair(v_i) - load_pair(v_j));
+    velocity[k][2] = v_i[2] - v_j[2];
+    store_pair(&grain_i[k][0], load_pair(omega_i));
+    store_pair(&grain_i[k][2], DoublePair{omega_i[2], radius_i});
+    store_pair(&grain_j[k][0], load_pair(omega_j));
+    store_pair(&grain_j[k][2], DoublePair{omega_j[2], radius_j});
+    store_pair(mass[k], DoublePair{mass_i, mass_j});
+  }
+  void load_history(int k, const double *from)
+  {
+    store_pair(&history[k][0], load_pair(from));
+    store_pair(&history[k][2], load_pair(from + 2));
+  }
+  void store_history(int k, double *to) const
+  {
+    store_pair(to, load_pair(&history[k][0]));
+    store_pair(to + 2, load_pair(&history[k][2]));
+  }
 };
 
 struct BatchParameters {
@@ -49,6 +112,46 @@ struct BatchParameters {
   // step without them spares the stores.
   bool contact_outputs;
 };
+
+// Records to arrays and back: loops of loads, permutations and whole-vector stores.
+inline __attribute__((always_inline)) void unpack_batch(ContactBatch *__restrict b, int n)
+{
+#pragma omp simd
+  for (int k = 0; k < n; k++) {
+    b->dx[k] = b->separation[k][0];
+    b->dy[k] = b->separation[k][1];
+    b->dz[k] = b->separation[k][2];
+    b->rsq[k] = b->separation[k][3];
+    b->dvx[k] = b->velocity[k][0];
+    b->dvy[k] = b->velocity[k][1];
+    b->dvz[k] = b->velocity[k][2];
+    b->wix[k] = b->grain_i[k][0];
+    b->wiy[k] = b->grain_i[k][1];
+    b->wiz[k] = b->grain_i[k][2];
+    b->ri[k] = b->grain_i[k][3];
+    b->wjx[k] = b->grain_j[k][0];
+    b->wjy[k] = b->grain_j[k][1];
+    b->wjz[k] = b->grain_j[k][2];
+    b->rj[k] = b->grain_j[k][3];
+    b->mi[k] = b->mass[k][0];
+    b->mj[k] = b->mass[k][1];
+    b->tx[k] = b->history[k][0];
+    b->ty[k] = b->history[k][1];
+    b->tz[k] = b->history[k][2];
+    b->kprev[k] = b->history[k][3];
+  }
+}
+
+inline __attribute__((always_inline)) void pack_outputs(ContactBatch *__restrict b, int n)
+{
+#pragma omp simd
+  for (int k = 0; k < n; k++) {
+    b->history[k][0] = b->tx[k];
+    b->history[k][1] = b->ty[k];
+    b->history[k][2] = b->tz[k];
+    b->history[k][3] = b->kprev[k];
+  }
+}
 
 // The options are template parameters: the vectoriser does not take a select on a loop invariant.
 template <bool affine, bool rescale, bool coulomb_total, bool uniform, bool outputs>
@@ -186,10 +289,7 @@ inline __attribute__((always_inline)) void batch_kernel(ContactBatch *__restrict
   }
 }
 
-// The run-time options select one of the instantiations; inlined, so that each target clone of
-// the caller gets its own vectorised copies.
-inline __attribute__((always_inline)) void evaluate_batch_kernel(ContactBatch *__restrict b, int n,
-                                                                 const BatchParameters &p)
+inline __attribute__((always_inline)) void evaluate_law(ContactBatch *__restrict b, int n, const BatchParameters &p)
 {
   const int variant = (p.affine ? 4 : 0) + (p.rescale ? 2 : 0) + (p.coulomb_total ? 1 : 0);
   switch (variant) {
@@ -202,6 +302,16 @@ inline __attribute__((always_inline)) void evaluate_batch_kernel(ContactBatch *_
     case 6: batch_kernel<true, true, false>(b, n, p); break;
     default: batch_kernel<true, true, true>(b, n, p); break;
   }
+}
+
+// The run-time options select one of the instantiations; inlined, so that each target clone of
+// the caller gets its own vectorised copies.
+inline __attribute__((always_inline)) void evaluate_batch_kernel(ContactBatch *__restrict b, int n,
+                                                                 const BatchParameters &p)
+{
+  unpack_batch(b, n);
+  evaluate_law(b, n, p);
+  pack_outputs(b, n);
 }
 
 }    // namespace isopack

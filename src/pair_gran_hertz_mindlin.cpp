@@ -331,37 +331,62 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
-// Both loops must walk the neighbour list alike: a pair that has come apart loses its history
-// (as in pair granular), so that a later contact starts unloaded.
-template <class Touching>
-inline void PairGranHertzMindlin::for_each_touching_pair(int i, Touching &&touching)
+// The half neighbour list as one flat sequence of pairs (ii, jj order), remade whenever the list
+// may have been rebuilt: the walk over it is a single loop, without the inner loop per atom i whose
+// exit, at a different count for every atom, the branch predictor misses. neighbor->ago is 0 on the
+// step of a build; a set-up (every run, minimize, rerun) remakes it too, since neighbor->ncalls
+// restarts at each run.
+void PairGranHertzMindlin::update_flat_pairs()
 {
+  if (neighbor->ago != 0 && !update->setupflag && flat_pairs.source == list) return;
+  flat_pairs.source = list;
+  flat_pairs.i.clear();
+  flat_pairs.j.clear();
+  flat_pairs.neighbour.clear();
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      flat_pairs.i.push_back(i);
+      flat_pairs.j.push_back(jlist[jj] & NEIGHMASK);
+      flat_pairs.neighbour.push_back(jj);
+    }
+  }
+}
+
+// Both loops walk the pairs alike: a pair that has come apart loses its history (as in pair
+// granular), so that a later contact starts unloaded.
+template <class Touching>
+inline void PairGranHertzMindlin::for_each_touching_pair(Touching &&touching)
+{
+  update_flat_pairs();
   // LAMMPS's per-atom 2d arrays are contiguous: a flat pointer spares the row loads.
   const double *__restrict xf = atom->x[0];
-  const double *radius = atom->radius;
-  const double xi = xf[3 * i + 0], yi = xf[3 * i + 1], zi = xf[3 * i + 2];
-  const double radius_i = radius[i];
-  int *touch = fix_history->firstflag[i];
-  double *all_history = fix_history->firstvalue[i];
-  const int *jlist = list->firstneigh[i];
-  const int jnum = list->numneigh[i];
-  for (int jj = 0; jj < jnum; jj++) {
-    const int j = jlist[jj] & NEIGHMASK;
-    const double delx = xi - xf[3 * j + 0];
-    const double dely = yi - xf[3 * j + 1];
-    const double delz = zi - xf[3 * j + 2];
+  const double *__restrict radius = atom->radius;
+  int *const *touch_of = fix_history->firstflag;
+  double *const *history_of = fix_history->firstvalue;
+  const int *__restrict pair_i = flat_pairs.i.data();
+  const int *__restrict pair_j = flat_pairs.j.data();
+  const int *__restrict pair_neighbour = flat_pairs.neighbour.data();
+  const int npairs = static_cast<int>(flat_pairs.i.size());
+  for (int p = 0; p < npairs; p++) {
+    const int i = pair_i[p], j = pair_j[p], jj = pair_neighbour[p];
+    const double delx = xf[3 * i + 0] - xf[3 * j + 0];
+    const double dely = xf[3 * i + 1] - xf[3 * j + 1];
+    const double delz = xf[3 * i + 2] - xf[3 * j + 2];
     const double rsq = delx * delx + dely * dely + delz * delz;
-    const double radsum = radius_i + radius[j];
-    double *history_values = &all_history[HISTORY_SIZE * jj];
+    const double radsum = radius[i] + radius[j];
+    int &touch = touch_of[i][jj];
+    double *history_values = &history_of[i][HISTORY_SIZE * jj];
     if (rsq >= radsum * radsum) {
-      if (touch[jj]) {
-        touch[jj] = 0;
+      if (touch) {
+        touch = 0;
         for (int m = 0; m < HISTORY_SIZE; m++) history_values[m] = 0.0;
       }
       continue;
     }
-    touch[jj] = 1;
-    touching(j, delx, dely, delz, rsq, history_values);
+    touch = 1;
+    touching(i, j, delx, dely, delz, rsq, history_values);
   }
 }
 
@@ -399,8 +424,7 @@ void PairGranHertzMindlin::compute_batched(int eflag, const double *gradient, bo
   batch_parameters.friction = c.friction;
   batch_parameters.damping = c.damping_ratio;
 
-  int count = 0;
-  for (int ii = 0; ii < list->inum; ii++) count = gather_touching_pairs(list->ilist[ii], count, eflag);
+  const int count = gather_touching_pairs(eflag);
   if (count) flush_batch(count, eflag);
 }
 
@@ -418,9 +442,9 @@ bool PairGranHertzMindlin::uniform_coefficients() const
   return true;
 }
 
-// Appends the touching pairs of atom i to the batch (filled up to `count`), evaluating and emptying
-// it whenever it is full; returns the new fill.
-int PairGranHertzMindlin::gather_touching_pairs(int i, int count, int eflag)
+// Gathers the touching pairs into the batch, evaluating and emptying it whenever it is full;
+// returns the fill left for the last evaluation.
+int PairGranHertzMindlin::gather_touching_pairs(int eflag)
 {
   ContactBatch &b = *batch;
   const double *__restrict vf = atom->v[0];
@@ -428,41 +452,23 @@ int PairGranHertzMindlin::gather_touching_pairs(int i, int count, int eflag)
   const double *radius = atom->radius;
   const double *rmass = atom->rmass;
   const int *type = atom->type;
-  const isopack::ContactCoefficients *coeff_i = contact_coeffs[type[i]];
   const bool uniform = batch_parameters.uniform_coefficients;
-  for_each_touching_pair(i, [&](int j, double delx, double dely, double delz, double rsq, double *history) {
+  int count = 0;
+  for_each_touching_pair([&](int i, int j, double delx, double dely, double delz, double rsq, double *history) {
     const int k = count++;
     b.i[k] = i;
     b.j[k] = j;
-    b.history[k] = history;
-    b.dx[k] = delx;
-    b.dy[k] = dely;
-    b.dz[k] = delz;
-    b.rsq[k] = rsq;
-    b.ri[k] = radius[i];
-    b.rj[k] = radius[j];
-    b.mi[k] = rmass[i];
-    b.mj[k] = rmass[j];
-    b.dvx[k] = vf[3 * i + 0] - vf[3 * j + 0];
-    b.dvy[k] = vf[3 * i + 1] - vf[3 * j + 1];
-    b.dvz[k] = vf[3 * i + 2] - vf[3 * j + 2];
-    b.wix[k] = wf[3 * i + 0];
-    b.wiy[k] = wf[3 * i + 1];
-    b.wiz[k] = wf[3 * i + 2];
-    b.wjx[k] = wf[3 * j + 0];
-    b.wjy[k] = wf[3 * j + 1];
-    b.wjz[k] = wf[3 * j + 2];
+    b.history_location[k] = history;
+    b.set_separation(k, delx, dely, delz, rsq);
+    b.set_grains(k, &vf[3 * i], &vf[3 * j], &wf[3 * i], &wf[3 * j], radius[i], radius[j], rmass[i], rmass[j]);
     if (!uniform) {
-      const isopack::ContactCoefficients &c = coeff_i[type[j]];
+      const isopack::ContactCoefficients &c = contact_coeffs[type[i]][type[j]];
       b.modulus[k] = c.effective_modulus;
       b.shear_modulus[k] = c.effective_shear_modulus;
       b.friction[k] = c.friction;
       b.damping[k] = c.damping_ratio;
     }
-    b.tx[k] = history[0];
-    b.ty[k] = history[1];
-    b.tz[k] = history[2];
-    b.kprev[k] = history[3];
+    b.load_history(k, history);
     if (count == BATCH) {
       flush_batch(count, eflag);
       count = 0;
@@ -483,11 +489,7 @@ void PairGranHertzMindlin::flush_batch(int count, int eflag)
   const int newton_pair = force->newton_pair;
   for (int k = 0; k < count; k++) {
     const int i = b.i[k], j = b.j[k];
-    double *history = b.history[k];
-    history[0] = b.tx[k];
-    history[1] = b.ty[k];
-    history[2] = b.tz[k];
-    history[3] = b.kprev[k];
+    b.store_history(k, b.history_location[k]);
     const double force_on_i[3] = {b.fx[k], b.fy[k], b.fz[k]};
     const double torque_on_i[3] = {b.tix[k], b.tiy[k], b.tiz[k]};
     const double torque_on_j[3] = {b.tjx[k], b.tjy[k], b.tjz[k]};
@@ -512,11 +514,12 @@ void PairGranHertzMindlin::tally_batch_entry(int k, int eflag)
   if (eflag) {
     isopack::ContactForce contact;
     contact.normal_force = b.normal_force[k];
-    contact.tangential_force = {b.tx[k], b.ty[k], b.tz[k]};
-    contact.tangential_stiffness = b.kprev[k];
+    contact.tangential_force = {b.history[k][0], b.history[k][1], b.history[k][2]};
+    contact.tangential_stiffness = b.history[k][3];
     energy = isopack::contact_energy(contact, b.overlap[k]);
   }
-  ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, b.fx[k], b.fy[k], b.fz[k], b.dx[k], b.dy[k], b.dz[k]);
+  ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, b.fx[k], b.fy[k], b.fz[k], b.separation[k][0],
+               b.separation[k][1], b.separation[k][2]);
 }
 
 void PairGranHertzMindlin::compute_scalar(int eflag, const double *gradient, bool affine, bool advance)
@@ -530,48 +533,44 @@ void PairGranHertzMindlin::compute_scalar(int eflag, const double *gradient, boo
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
 
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int itype = type[i];
-    for_each_touching_pair(i, [&](int j, double delx, double dely, double delz, double rsq, double *history_values) {
-      const double distance = std::sqrt(rsq);
-      const isopack::Grain grain_i = {{v[i][0], v[i][1], v[i][2]}, {omega[i][0], omega[i][1], omega[i][2]},
-                                      radius[i], rmass[i]};
-      const isopack::Grain grain_j = {{v[j][0], v[j][1], v[j][2]}, {omega[j][0], omega[j][1], omega[j][2]},
-                                      radius[j], rmass[j]};
-      const Vec affine_velocity = affine
-          ? Vec{gradient[0] * delx + gradient[5] * dely + gradient[4] * delz,
-                gradient[1] * dely + gradient[3] * delz, gradient[2] * delz}
-          : Vec{0.0, 0.0, 0.0};
-      const ContactState state =
-          isopack::contact_state({delx, dely, delz}, distance, grain_i, grain_j, affine_velocity);
+  for_each_touching_pair([&](int i, int j, double delx, double dely, double delz, double rsq, double *history_values) {
+    const double distance = std::sqrt(rsq);
+    const isopack::Grain grain_i = {{v[i][0], v[i][1], v[i][2]}, {omega[i][0], omega[i][1], omega[i][2]},
+                                    radius[i], rmass[i]};
+    const isopack::Grain grain_j = {{v[j][0], v[j][1], v[j][2]}, {omega[j][0], omega[j][1], omega[j][2]},
+                                    radius[j], rmass[j]};
+    const Vec affine_velocity = affine
+        ? Vec{gradient[0] * delx + gradient[5] * dely + gradient[4] * delz,
+              gradient[1] * dely + gradient[3] * delz, gradient[2] * delz}
+        : Vec{0.0, 0.0, 0.0};
+    const ContactState state =
+        isopack::contact_state({delx, dely, delz}, distance, grain_i, grain_j, affine_velocity);
 
-      TangentialHistory contact_history = TangentialHistory::load(history_values);
-      const isopack::ContactForce contact =
-          isopack::evaluate_contact(contact_coeffs[itype][type[j]], options, state, dt, contact_history, advance);
-      if (advance) contact_history.store(history_values);
+    TangentialHistory contact_history = TangentialHistory::load(history_values);
+    const isopack::ContactForce contact =
+        isopack::evaluate_contact(contact_coeffs[type[i]][type[j]], options, state, dt, contact_history, advance);
+    if (advance) contact_history.store(history_values);
 
-      const isopack::GrainLoads loads = isopack::grain_loads(state, contact);
-      const Vec total = loads.force_on_i;
-      const double force_on_i[3] = {total.x, total.y, total.z};
-      const double torque_on_i[3] = {loads.torque_on_i.x, loads.torque_on_i.y, loads.torque_on_i.z};
-      const double torque_on_j[3] = {loads.torque_on_j.x, loads.torque_on_j.y, loads.torque_on_j.z};
-      add_pair_loads(atom->f[0], atom->torque[0], i, j, newton_pair || j < nlocal, force_on_i, torque_on_i,
-                     torque_on_j);
+    const isopack::GrainLoads loads = isopack::grain_loads(state, contact);
+    const Vec total = loads.force_on_i;
+    const double force_on_i[3] = {total.x, total.y, total.z};
+    const double torque_on_i[3] = {loads.torque_on_i.x, loads.torque_on_i.y, loads.torque_on_i.z};
+    const double torque_on_j[3] = {loads.torque_on_j.x, loads.torque_on_j.y, loads.torque_on_j.z};
+    add_pair_loads(atom->f[0], atom->torque[0], i, j, newton_pair || j < nlocal, force_on_i, torque_on_i,
+                   torque_on_j);
 
-      const bool counted = newton_pair || j < nlocal || tag[i] < tag[j];
-      if (sum_stiffness && counted) {
-        const double normal[3] = {state.normal.x, state.normal.y, state.normal.z};
-        stiffness_sums.add_contact_radius(contact.contact_radius, state.overlap, distance, normal);
-      }
-      if (options.track_dissipation && advance && counted)
-        local_dissipation += contact.dissipation_rate * dt + contact.stiffness_loss;
+    const bool counted = newton_pair || j < nlocal || tag[i] < tag[j];
+    if (sum_stiffness && counted) {
+      const double normal[3] = {state.normal.x, state.normal.y, state.normal.z};
+      stiffness_sums.add_contact_radius(contact.contact_radius, state.overlap, distance, normal);
+    }
+    if (options.track_dissipation && advance && counted)
+      local_dissipation += contact.dissipation_rate * dt + contact.stiffness_loss;
 
-      const double energy = eflag || recording ? isopack::contact_energy(contact, state.overlap) : 0.0;
-      if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, total.x, total.y, total.z, delx, dely, delz);
-      if (recording) record_contact(i, j, tag, counted, state, contact, energy);
-    });
-  }
+    const double energy = eflag || recording ? isopack::contact_energy(contact, state.overlap) : 0.0;
+    if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, total.x, total.y, total.z, delx, dely, delz);
+    if (recording) record_contact(i, j, tag, counted, state, contact, energy);
+  });
 }
 
 void PairGranHertzMindlin::record_contact(int i, int j, const tagint *tag, bool counted,

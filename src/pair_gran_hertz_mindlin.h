@@ -100,14 +100,20 @@ class PairGranHertzMindlin : public Pair {
   // Made on the first batched step only: set-up runs and recording runs never need it.
   std::unique_ptr<isopack::ContactBatch> batch;
   isopack::BatchParameters batch_parameters;
+  // The neighbour list flattened into pairs (update_flat_pairs()), remade when `source` may have been rebuilt.
+  struct FlatPairs {
+    std::vector<int> i, j, neighbour;    // the atoms, and j's index in i's neighbour list (for the history)
+    const class NeighList *source = nullptr;
+  } flat_pairs;
 
   bool contact_records_wanted() const;
   void allocate();
   void compute_batched(int eflag, const double *gradient, bool affine);
   void compute_scalar(int eflag, const double *gradient, bool affine, bool advance);
-  template <class Touching> void for_each_touching_pair(int i, Touching &&touching);
+  void update_flat_pairs();
+  template <class Touching> void for_each_touching_pair(Touching &&touching);
   bool uniform_coefficients() const;
-  int gather_touching_pairs(int i, int count, int eflag);
+  int gather_touching_pairs(int eflag);
   void flush_batch(int count, int eflag);
   void tally_batch_entry(int k, int eflag);
   void mix_coefficients(int i, int j);

@@ -91,33 +91,23 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bo
       parameters.friction = c.coeff.friction;
       parameters.damping = c.coeff.damping_ratio;
     }
-    batch.dx[k] = c.delta.x;
-    batch.dy[k] = c.delta.y;
-    batch.dz[k] = c.delta.z;
-    batch.rsq[k] = c.delta.x * c.delta.x + c.delta.y * c.delta.y + c.delta.z * c.delta.z;
-    batch.ri[k] = c.grain_i.radius;
-    batch.rj[k] = c.grain_j.radius;
-    batch.mi[k] = c.grain_i.mass;
-    batch.mj[k] = c.grain_j.mass;
-    batch.dvx[k] = c.grain_i.velocity.x - c.grain_j.velocity.x;
-    batch.dvy[k] = c.grain_i.velocity.y - c.grain_j.velocity.y;
-    batch.dvz[k] = c.grain_i.velocity.z - c.grain_j.velocity.z;
-    batch.wix[k] = c.grain_i.spin.x;
-    batch.wiy[k] = c.grain_i.spin.y;
-    batch.wiz[k] = c.grain_i.spin.z;
-    batch.wjx[k] = c.grain_j.spin.x;
-    batch.wjy[k] = c.grain_j.spin.y;
-    batch.wjz[k] = c.grain_j.spin.z;
+    batch.set_separation(k, c.delta.x, c.delta.y, c.delta.z,
+                         c.delta.x * c.delta.x + c.delta.y * c.delta.y + c.delta.z * c.delta.z);
+    const double velocity_i[3] = {c.grain_i.velocity.x, c.grain_i.velocity.y, c.grain_i.velocity.z};
+    const double velocity_j[3] = {c.grain_j.velocity.x, c.grain_j.velocity.y, c.grain_j.velocity.z};
+    const double spin_i[3] = {c.grain_i.spin.x, c.grain_i.spin.y, c.grain_i.spin.z};
+    const double spin_j[3] = {c.grain_j.spin.x, c.grain_j.spin.y, c.grain_j.spin.z};
+    batch.set_grains(k, velocity_i, velocity_j, spin_i, spin_j, c.grain_i.radius, c.grain_j.radius, c.grain_i.mass,
+                     c.grain_j.mass);
     batch.modulus[k] = c.coeff.effective_modulus;
     batch.shear_modulus[k] = c.coeff.effective_shear_modulus;
     batch.friction[k] = c.coeff.friction;
     batch.damping[k] = c.coeff.damping_ratio;
     // the kernel must then not read the per-contact arrays
     if (uniform) batch.modulus[k] = batch.shear_modulus[k] = batch.friction[k] = batch.damping[k] = NAN;
-    batch.tx[k] = c.history.tangential_force.x;
-    batch.ty[k] = c.history.tangential_force.y;
-    batch.tz[k] = c.history.tangential_force.z;
-    batch.kprev[k] = c.history.previous_tangential_stiffness;
+    double history[TangentialHistory::size];
+    c.history.store(history);
+    batch.load_history(k, history);
   }
   evaluate_batch_kernel(&batch, 0, parameters);    // an empty batch does nothing
   evaluate_batch_kernel(&batch, n, parameters);
@@ -125,7 +115,7 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bo
   int sliding = 0, scaled_down = 0;
   for (int k = 0; k < n; k++) {
     Case c = cases[k];
-    const double rsq = batch.rsq[k];
+    const double rsq = batch.separation[k][3];
     const double distance = std::sqrt(rsq);
     const Vec d = c.delta;
     const Vec affine_velocity = affine
@@ -139,8 +129,8 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bo
     sliding += force.sliding;
     scaled_down += force.tangential_stiffness < previous;
     SCOPED_TRACE("contact " + std::to_string(k) + " kind " + std::to_string(k % 7));
-    expect_equal(batch.tx[k], batch.ty[k], batch.tz[k], c.history.tangential_force);
-    EXPECT_EQ(batch.kprev[k], c.history.previous_tangential_stiffness);
+    expect_equal(batch.history[k][0], batch.history[k][1], batch.history[k][2], c.history.tangential_force);
+    EXPECT_EQ(batch.history[k][3], c.history.previous_tangential_stiffness);
     expect_equal(batch.fx[k], batch.fy[k], batch.fz[k], loads.force_on_i);
     expect_equal(batch.tix[k], batch.tiy[k], batch.tiz[k], loads.torque_on_i);
     expect_equal(batch.tjx[k], batch.tjy[k], batch.tjz[k], loads.torque_on_j);
