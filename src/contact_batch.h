@@ -54,7 +54,7 @@ struct alignas(64) ContactBatch {
   double modulus[BATCH], shear_modulus[BATCH], friction[BATCH], damping[BATCH];
   // in and out: the history, laid out as TangentialHistory stores it (T, previous K_T)
   double history[BATCH][4];
-  // the law's loop reads and writes whole arrays: unpack_batch() and pack_outputs() convert
+  // the law's loop reads and writes whole arrays: unpack_batch() and pack_history() convert
   double dx[BATCH], dy[BATCH], dz[BATCH], rsq[BATCH];
   double ri[BATCH], rj[BATCH], mi[BATCH], mj[BATCH];
   double dvx[BATCH], dvy[BATCH], dvz[BATCH];
@@ -114,6 +114,17 @@ struct BatchParameters {
 };
 
 // Records to arrays and back: loops of loads, permutations and whole-vector stores.
+inline __attribute__((always_inline)) void unpack_history(ContactBatch *__restrict b, int n)
+{
+#pragma omp simd
+  for (int k = 0; k < n; k++) {
+    b->tx[k] = b->history[k][0];
+    b->ty[k] = b->history[k][1];
+    b->tz[k] = b->history[k][2];
+    b->kprev[k] = b->history[k][3];
+  }
+}
+
 inline __attribute__((always_inline)) void unpack_batch(ContactBatch *__restrict b, int n)
 {
 #pragma omp simd
@@ -135,14 +146,11 @@ inline __attribute__((always_inline)) void unpack_batch(ContactBatch *__restrict
     b->rj[k] = b->grain_j[k][3];
     b->mi[k] = b->mass[k][0];
     b->mj[k] = b->mass[k][1];
-    b->tx[k] = b->history[k][0];
-    b->ty[k] = b->history[k][1];
-    b->tz[k] = b->history[k][2];
-    b->kprev[k] = b->history[k][3];
   }
+  unpack_history(b, n);
 }
 
-inline __attribute__((always_inline)) void pack_outputs(ContactBatch *__restrict b, int n)
+inline __attribute__((always_inline)) void pack_history(ContactBatch *__restrict b, int n)
 {
 #pragma omp simd
   for (int k = 0; k < n; k++) {
@@ -154,14 +162,19 @@ inline __attribute__((always_inline)) void pack_outputs(ContactBatch *__restrict
 }
 
 // The options are template parameters: the vectoriser does not take a select on a loop invariant.
-template <bool affine, bool rescale, bool coulomb_total, bool uniform, bool outputs>
-inline __attribute__((always_inline)) void batch_kernel(ContactBatch *__restrict b, int n,
+// Without exact_scale, follow_contact's magnitude factor is its series for every contact, which is
+// what the law uses for |e| < 1e-3 (all but fast-spinning or turning contacts); the return value
+// says whether some contact needed the exact factor (then the batch is evaluated again, with it).
+// That spares a square root and a division per contact.
+template <bool affine, bool rescale, bool coulomb_total, bool uniform, bool outputs, bool exact_scale>
+inline __attribute__((always_inline)) bool batch_kernel(ContactBatch *__restrict b, int n,
                                                         const BatchParameters &p)
 {
   const double dt = p.dt;
   const double g0 = p.gradient[0], g1 = p.gradient[1], g2 = p.gradient[2], g3 = p.gradient[3],
                g4 = p.gradient[4], g5 = p.gradient[5];
-#pragma omp simd
+  int needs_exact_scale = 0;
+#pragma omp simd reduction(| : needs_exact_scale)
   for (int k = 0; k < n; k++) {
     const double delx = b->dx[k], dely = b->dy[k], delz = b->dz[k];
     const double radius_i = b->ri[k], radius_j = b->rj[k], mass_i = b->mi[k], mass_j = b->mj[k];
@@ -215,8 +228,9 @@ inline __attribute__((always_inline)) void batch_kernel(ContactBatch *__restrict
     const double angle_sq = spin_angle * spin_angle;
     const double e = angle_sq - lost - lost * angle_sq;
     const double series = 1.0 - e * (0.5 - e * (0.375 - 0.3125 * e));
-    const double exact = 1.0 / std::sqrt(1.0 + e);
-    const double scale = std::fabs(e) < 1e-3 ? series : exact;
+    const bool small = std::fabs(e) < 1e-3;
+    const double scale = exact_scale ? (small ? series : 1.0 / std::sqrt(1.0 + e)) : series;
+    needs_exact_scale |= !small;
     const bool gone = lost >= 1.0;
     double t1x = zero ? t0x : (gone ? 0.0 : scale * ux);
     double t1y = zero ? t0y : (gone ? 0.0 : scale * uy);
@@ -274,6 +288,16 @@ inline __attribute__((always_inline)) void batch_kernel(ContactBatch *__restrict
       b->normal_force[k] = normal_force;
     }
   }
+  return needs_exact_scale != 0;
+}
+
+template <bool affine, bool rescale, bool coulomb_total, bool uniform, bool outputs>
+inline __attribute__((always_inline)) void batch_kernel(ContactBatch *__restrict b, int n,
+                                                        const BatchParameters &p)
+{
+  if (!batch_kernel<affine, rescale, coulomb_total, uniform, outputs, false>(b, n, p)) return;
+  unpack_history(b, n);    // the history arrays are in and out
+  batch_kernel<affine, rescale, coulomb_total, uniform, outputs, true>(b, n, p);
 }
 
 template <bool affine, bool rescale, bool coulomb_total>
@@ -289,6 +313,7 @@ inline __attribute__((always_inline)) void batch_kernel(ContactBatch *__restrict
   }
 }
 
+// The run-time options select one of the instantiations.
 inline __attribute__((always_inline)) void evaluate_law(ContactBatch *__restrict b, int n, const BatchParameters &p)
 {
   const int variant = (p.affine ? 4 : 0) + (p.rescale ? 2 : 0) + (p.coulomb_total ? 1 : 0);
@@ -304,14 +329,13 @@ inline __attribute__((always_inline)) void evaluate_law(ContactBatch *__restrict
   }
 }
 
-// The run-time options select one of the instantiations; inlined, so that each target clone of
-// the caller gets its own vectorised copies.
+// Inlined, so that each target clone of the caller gets its own vectorised copies.
 inline __attribute__((always_inline)) void evaluate_batch_kernel(ContactBatch *__restrict b, int n,
                                                                  const BatchParameters &p)
 {
   unpack_batch(b, n);
   evaluate_law(b, n, p);
-  pack_outputs(b, n);
+  pack_history(b, n);
 }
 
 }    // namespace isopack

@@ -60,7 +60,10 @@ void expect_equal(double x, double y, double z, const Vec &expected)
   EXPECT_EQ(z, expected.z);
 }
 
-void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bool uniform = false)
+// fast_turns = false leaves out kinds 4 and 5, the contacts that need the exact magnitude factor of
+// follow_contact: the batch is then evaluated once, with the series.
+void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bool uniform = false,
+                               bool fast_turns = true)
 {
   std::mt19937_64 rng(42);
   const double dt = 5e-8;
@@ -81,7 +84,8 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bo
   Case cases[BATCH];
   const int n = BATCH - 3;    // not a multiple of the vector length
   for (int k = 0; k < n; k++) {
-    Case &c = cases[k] = random_case(rng, k % 7);
+    const int kind = k % 7;
+    Case &c = cases[k] = random_case(rng, fast_turns || (kind != 4 && kind != 5) ? kind : 1);
     if (uniform) {
       // the coefficients of the low-friction kind for all, so that contacts still slide
       c.coeff.friction = 1e-4;
@@ -153,6 +157,38 @@ TEST(ContactBatch, EqualsScalarLawCoulombTotal) { expect_same_as_scalar_law(true
 TEST(ContactBatch, EqualsScalarLawUniformCoefficients)
 {
   for (int flags = 0; flags < 8; flags++) expect_same_as_scalar_law(flags & 4, flags & 2, flags & 1, true);
+}
+TEST(ContactBatch, EqualsScalarLawWithoutFastTurns)
+{
+  for (int flags = 0; flags < 8; flags++) expect_same_as_scalar_law(flags & 4, flags & 2, flags & 1, false, false);
+}
+// The series-only pass reports the contacts that need the exact factor, and only those.
+TEST(ContactBatch, SeriesPassReportsFastTurns)
+{
+  std::mt19937_64 rng(7);
+  BatchParameters parameters{};
+  parameters.dt = 5e-8;
+  static ContactBatch batch;
+  for (int fast_kind : {4, 5, 1}) {
+    for (int k = 0; k < BATCH; k++) {
+      const Case c = random_case(rng, k % 8 == 3 ? fast_kind : 1);    // 8 chances for a fast spin about n
+      const double v[3] = {c.grain_i.velocity.x, c.grain_i.velocity.y, c.grain_i.velocity.z};
+      const double w_i[3] = {c.grain_i.spin.x, c.grain_i.spin.y, c.grain_i.spin.z};
+      const double w_j[3] = {c.grain_j.spin.x, c.grain_j.spin.y, c.grain_j.spin.z};
+      batch.set_separation(k, c.delta.x, c.delta.y, c.delta.z, dot(c.delta, c.delta));
+      batch.set_grains(k, v, v, w_i, w_j, c.grain_i.radius, c.grain_j.radius, c.grain_i.mass, c.grain_j.mass);
+      batch.modulus[k] = c.coeff.effective_modulus;
+      batch.shear_modulus[k] = c.coeff.effective_shear_modulus;
+      batch.friction[k] = c.coeff.friction;
+      batch.damping[k] = c.coeff.damping_ratio;
+      double history[TangentialHistory::size];
+      c.history.store(history);
+      batch.load_history(k, history);
+    }
+    unpack_batch(&batch, BATCH);
+    const bool reported = batch_kernel<false, true, false, false, false, false>(&batch, BATCH, parameters);
+    EXPECT_EQ(reported, fast_kind != 1) << "kind " << fast_kind;
+  }
 }
 TEST(ContactBatch, EqualsScalarLawAllOptions)
 {
