@@ -32,25 +32,13 @@ inline void store_pair(double *to, DoublePair pair)
   std::memcpy(to, &pair, sizeof pair);
 }
 
-// to[0..2] += sign * from[0..2] with one 16-byte and one 8-byte operation
-template <int sign> inline void add_to(double *to, const double *from)
-{
-  if (sign > 0) {
-    store_pair(to, load_pair(to) + load_pair(from));
-    to[2] += from[2];
-  } else {
-    store_pair(to, load_pair(to) - load_pair(from));
-    to[2] -= from[2];
-  }
-}
-
 struct alignas(64) ContactBatch {
-  // in, records of four values (the kernel's loads de-interleave them)
-  double separation[BATCH][4];    // x_i - x_j, |x_i - x_j|^2
-  double velocity[BATCH][4];      // v_i - v_j (the fourth value is not used)
-  double grain_i[BATCH][4];       // omega_i, R_i
-  double grain_j[BATCH][4];       // omega_j, R_j
-  double mass[BATCH][2];          // m_i, m_j
+  // in: records of four values, each written with two 16-byte stores (the kernel's loads
+  // de-interleave them); 20 values in 10 stores
+  double separation[BATCH][4];       // x_i - x_j, then the z component of v_i - v_j
+  double velocity_mass[BATCH][4];    // x and y components of v_i - v_j, m_i, m_j
+  double grain_i[BATCH][4];          // omega_i, R_i
+  double grain_j[BATCH][4];          // omega_j, R_j
   double modulus[BATCH], shear_modulus[BATCH], friction[BATCH], damping[BATCH];
   // in and out: the history, laid out as TangentialHistory stores it (T, previous K_T)
   double history[BATCH][4];
@@ -60,10 +48,9 @@ struct alignas(64) ContactBatch {
   double dvx[BATCH], dvy[BATCH], dvz[BATCH];
   double wix[BATCH], wiy[BATCH], wiz[BATCH], wjx[BATCH], wjy[BATCH], wjz[BATCH];
   double tx[BATCH], ty[BATCH], tz[BATCH], kprev[BATCH];
-  // out, as arrays, and as records for the scatter (pack_loads(); the fourth value is not used)
+  // out
   double fx[BATCH], fy[BATCH], fz[BATCH];
   double tix[BATCH], tiy[BATCH], tiz[BATCH], tjx[BATCH], tjy[BATCH], tjz[BATCH];
-  double force[BATCH][4], torque_i[BATCH][4], torque_j[BATCH][4];
   // only with BatchParameters::contact_outputs
   double nx[BATCH], ny[BATCH], nz[BATCH], overlap[BATCH], distance[BATCH], contact_radius[BATCH],
       normal_force[BATCH];
@@ -71,22 +58,19 @@ struct alignas(64) ContactBatch {
   int i[BATCH], j[BATCH];
   double *history_location[BATCH];
 
-  void set_separation(int k, double dx, double dy, double dz, double rsq)
+  // delta = x_i - x_j; v, omega: the three components of each grain
+  void set_contact(int k, double dx, double dy, double dz, const double *v_i, const double *v_j,
+                   const double *omega_i, const double *omega_j, double radius_i, double radius_j,
+                   double mass_i, double mass_j)
   {
     store_pair(&separation[k][0], DoublePair{dx, dy});
-    store_pair(&separation[k][2], DoublePair{dz, rsq});
-  }
-  // v, omega: the three components of each grain
-  void set_grains(int k, const double *v_i, const double *v_j, const double *omega_i, const double *omega_j,
-                  double radius_i, double radius_j, double mass_i, double mass_j)
-  {
-    store_pair(&velocity[k][0], load_pair(v_i) - load_pair(v_j));
-    velocity[k][2] = v_i[2] - v_j[2];
+    store_pair(&separation[k][2], DoublePair{dz, v_i[2] - v_j[2]});
+    store_pair(&velocity_mass[k][0], load_pair(v_i) - load_pair(v_j));
+    store_pair(&velocity_mass[k][2], DoublePair{mass_i, mass_j});
     store_pair(&grain_i[k][0], load_pair(omega_i));
     store_pair(&grain_i[k][2], DoublePair{omega_i[2], radius_i});
     store_pair(&grain_j[k][0], load_pair(omega_j));
     store_pair(&grain_j[k][2], DoublePair{omega_j[2], radius_j});
-    store_pair(mass[k], DoublePair{mass_i, mass_j});
   }
   void load_history(int k, const double *from)
   {
@@ -129,13 +113,16 @@ inline __attribute__((always_inline)) void unpack_batch(ContactBatch *__restrict
 {
 #pragma omp simd
   for (int k = 0; k < n; k++) {
-    b->dx[k] = b->separation[k][0];
-    b->dy[k] = b->separation[k][1];
-    b->dz[k] = b->separation[k][2];
-    b->rsq[k] = b->separation[k][3];
-    b->dvx[k] = b->velocity[k][0];
-    b->dvy[k] = b->velocity[k][1];
-    b->dvz[k] = b->velocity[k][2];
+    const double delx = b->separation[k][0], dely = b->separation[k][1], delz = b->separation[k][2];
+    b->dx[k] = delx;
+    b->dy[k] = dely;
+    b->dz[k] = delz;
+    b->rsq[k] = delx * delx + dely * dely + delz * delz;    // as the pair style's distance test
+    b->dvz[k] = b->separation[k][3];
+    b->dvx[k] = b->velocity_mass[k][0];
+    b->dvy[k] = b->velocity_mass[k][1];
+    b->mi[k] = b->velocity_mass[k][2];
+    b->mj[k] = b->velocity_mass[k][3];
     b->wix[k] = b->grain_i[k][0];
     b->wiy[k] = b->grain_i[k][1];
     b->wiz[k] = b->grain_i[k][2];
@@ -144,8 +131,6 @@ inline __attribute__((always_inline)) void unpack_batch(ContactBatch *__restrict
     b->wjy[k] = b->grain_j[k][1];
     b->wjz[k] = b->grain_j[k][2];
     b->rj[k] = b->grain_j[k][3];
-    b->mi[k] = b->mass[k][0];
-    b->mj[k] = b->mass[k][1];
   }
   unpack_history(b, n);
 }

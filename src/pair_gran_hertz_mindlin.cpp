@@ -454,13 +454,13 @@ int PairGranHertzMindlin::gather_touching_pairs(int eflag)
   const int *type = atom->type;
   const bool uniform = batch_parameters.uniform_coefficients;
   int count = 0;
-  for_each_touching_pair([&](int i, int j, double delx, double dely, double delz, double rsq, double *history) {
+  for_each_touching_pair([&](int i, int j, double delx, double dely, double delz, double, double *history) {
     const int k = count++;
     b.i[k] = i;
     b.j[k] = j;
     b.history_location[k] = history;
-    b.set_separation(k, delx, dely, delz, rsq);
-    b.set_grains(k, &vf[3 * i], &vf[3 * j], &wf[3 * i], &wf[3 * j], radius[i], radius[j], rmass[i], rmass[j]);
+    b.set_contact(k, delx, dely, delz, &vf[3 * i], &vf[3 * j], &wf[3 * i], &wf[3 * j], radius[i], radius[j], rmass[i],
+                  rmass[j]);
     if (!uniform) {
       const isopack::ContactCoefficients &c = contact_coeffs[type[i]][type[j]];
       b.modulus[k] = c.effective_modulus;

@@ -95,14 +95,12 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bo
       parameters.friction = c.coeff.friction;
       parameters.damping = c.coeff.damping_ratio;
     }
-    batch.set_separation(k, c.delta.x, c.delta.y, c.delta.z,
-                         c.delta.x * c.delta.x + c.delta.y * c.delta.y + c.delta.z * c.delta.z);
     const double velocity_i[3] = {c.grain_i.velocity.x, c.grain_i.velocity.y, c.grain_i.velocity.z};
     const double velocity_j[3] = {c.grain_j.velocity.x, c.grain_j.velocity.y, c.grain_j.velocity.z};
     const double spin_i[3] = {c.grain_i.spin.x, c.grain_i.spin.y, c.grain_i.spin.z};
     const double spin_j[3] = {c.grain_j.spin.x, c.grain_j.spin.y, c.grain_j.spin.z};
-    batch.set_grains(k, velocity_i, velocity_j, spin_i, spin_j, c.grain_i.radius, c.grain_j.radius, c.grain_i.mass,
-                     c.grain_j.mass);
+    batch.set_contact(k, c.delta.x, c.delta.y, c.delta.z, velocity_i, velocity_j, spin_i, spin_j, c.grain_i.radius,
+                      c.grain_j.radius, c.grain_i.mass, c.grain_j.mass);
     batch.modulus[k] = c.coeff.effective_modulus;
     batch.shear_modulus[k] = c.coeff.effective_shear_modulus;
     batch.friction[k] = c.coeff.friction;
@@ -119,7 +117,7 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bo
   int sliding = 0, scaled_down = 0;
   for (int k = 0; k < n; k++) {
     Case c = cases[k];
-    const double rsq = batch.separation[k][3];
+    const double rsq = c.delta.x * c.delta.x + c.delta.y * c.delta.y + c.delta.z * c.delta.z;
     const double distance = std::sqrt(rsq);
     const Vec d = c.delta;
     const Vec affine_velocity = affine
@@ -175,8 +173,8 @@ TEST(ContactBatch, SeriesPassReportsFastTurns)
       const double v[3] = {c.grain_i.velocity.x, c.grain_i.velocity.y, c.grain_i.velocity.z};
       const double w_i[3] = {c.grain_i.spin.x, c.grain_i.spin.y, c.grain_i.spin.z};
       const double w_j[3] = {c.grain_j.spin.x, c.grain_j.spin.y, c.grain_j.spin.z};
-      batch.set_separation(k, c.delta.x, c.delta.y, c.delta.z, dot(c.delta, c.delta));
-      batch.set_grains(k, v, v, w_i, w_j, c.grain_i.radius, c.grain_j.radius, c.grain_i.mass, c.grain_j.mass);
+      batch.set_contact(k, c.delta.x, c.delta.y, c.delta.z, v, v, w_i, w_j, c.grain_i.radius, c.grain_j.radius,
+                        c.grain_i.mass, c.grain_j.mass);
       batch.modulus[k] = c.coeff.effective_modulus;
       batch.shear_modulus[k] = c.coeff.effective_shear_modulus;
       batch.friction[k] = c.coeff.friction;
