@@ -331,27 +331,82 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
-// The half neighbour list as one flat sequence of pairs (ii, jj order), remade whenever the list
-// may have been rebuilt: the walk over it is a single loop, without the inner loop per atom i whose
-// exit, at a different count for every atom, the branch predictor misses. neighbor->ago is 0 on the
-// step of a build; a set-up (every run, minimize, rerun) remakes it too, since neighbor->ncalls
-// restarts at each run.
-void PairGranHertzMindlin::update_flat_pairs()
+namespace {
+// Largest square of the change of one coordinate: |x - x0|^2 <= 3 times this for every atom. One
+// contiguous loop over the coordinates, so that it vectorises.
+ISOPACK_BATCH_CLONES
+double largest_coordinate_change_sq(const double *__restrict now, const double *__restrict then, int n)
 {
-  if (neighbor->ago != 0 && !update->setupflag && flat_pairs.source == list) return;
-  flat_pairs.source = list;
-  flat_pairs.i.clear();
-  flat_pairs.j.clear();
-  flat_pairs.neighbour.clear();
+  double largest = 0.0;
+#pragma omp simd reduction(max : largest)
+  for (int k = 0; k < n; k++) {
+    const double change = now[k] - then[k];
+    largest = change * change > largest ? change * change : largest;
+  }
+  return largest;
+}
+}    // namespace
+
+// The pairs of the half neighbour list that may touch before the list is next made, flattened in
+// (ii, jj) order. Flat, so that the walk is a single loop, without the inner loop per atom i whose
+// exit, at a different count for every atom, the branch predictor misses. Near, so that the walk
+// skips most pairs that do not touch (a third of LAMMPS's list in a dense packing): a pair is kept
+// if its gap is below a margin (a fraction of the skin) when the list is made, and the list is made
+// again when LAMMPS rebuilds its own (neighbor->ago is 0 on the step of a build; every set-up too,
+// since neighbor->ncalls restarts at each run) or when some atom, local or ghost, has moved by half
+// the margin, so that no pair left out can touch. The margin grows where that happens within a few
+// steps, up to the skin (all of LAMMPS's list, no check), and shrinks where the list lives long.
+void PairGranHertzMindlin::update_near_pairs()
+{
+  NearPairs &near = near_pairs;
+  const double skin = neighbor->skin;
+  if (near.margin == 0.0) near.margin = skin / 8.0;
+  const int coordinates = 3 * (atom->nlocal + atom->nghost);
+  near.evaluations++;
+  const bool list_rebuilt = neighbor->ago == 0 || update->setupflag || near.source != list;
+  if (!list_rebuilt && near.margin >= skin) return;
+  if (!list_rebuilt && static_cast<int>(near.positions.size()) == coordinates &&
+      12.0 * largest_coordinate_change_sq(atom->x[0], near.positions.data(), coordinates) <=
+          near.margin * near.margin)
+    return;
+  if (!list_rebuilt && near.evaluations < 25) near.margin = MIN(2.0 * near.margin, skin);
+  else if (near.evaluations > 1000) near.margin = MAX(0.5 * near.margin, skin / 32.0);
+  make_near_pairs();
+}
+
+void PairGranHertzMindlin::make_near_pairs()
+{
+  NearPairs &near = near_pairs;
+  near.source = list;
+  near.evaluations = 0;
+  near.i.clear();
+  near.j.clear();
+  near.neighbour.clear();
+  const bool whole_list = near.margin >= neighbor->skin;
+  const double *xf = atom->x[0];
+  const double *radius = atom->radius;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      flat_pairs.i.push_back(i);
-      flat_pairs.j.push_back(jlist[jj] & NEIGHMASK);
-      flat_pairs.neighbour.push_back(jj);
+      const int j = jlist[jj] & NEIGHMASK;
+      const double delx = xf[3 * i + 0] - xf[3 * j + 0];
+      const double dely = xf[3 * i + 1] - xf[3 * j + 1];
+      const double delz = xf[3 * i + 2] - xf[3 * j + 2];
+      const double reach = radius[i] + radius[j] + near.margin;
+      if (whole_list || delx * delx + dely * dely + delz * delz < reach * reach) {
+        near.i.push_back(i);
+        near.j.push_back(j);
+        near.neighbour.push_back(jj);
+      } else if (fix_history->firstflag[i][jj]) {
+        // apart by more than the margin: as the walk would, it comes apart
+        fix_history->firstflag[i][jj] = 0;
+        for (int m = 0; m < HISTORY_SIZE; m++) fix_history->firstvalue[i][HISTORY_SIZE * jj + m] = 0.0;
+      }
     }
   }
+  if (whole_list) near.positions.clear();
+  else near.positions.assign(xf, xf + 3 * (atom->nlocal + atom->nghost));
 }
 
 // Both loops walk the pairs alike: a pair that has come apart loses its history (as in pair
@@ -359,16 +414,16 @@ void PairGranHertzMindlin::update_flat_pairs()
 template <class Touching>
 inline void PairGranHertzMindlin::for_each_touching_pair(Touching &&touching)
 {
-  update_flat_pairs();
+  update_near_pairs();
   // LAMMPS's per-atom 2d arrays are contiguous: a flat pointer spares the row loads.
   const double *__restrict xf = atom->x[0];
   const double *__restrict radius = atom->radius;
   int *const *touch_of = fix_history->firstflag;
   double *const *history_of = fix_history->firstvalue;
-  const int *__restrict pair_i = flat_pairs.i.data();
-  const int *__restrict pair_j = flat_pairs.j.data();
-  const int *__restrict pair_neighbour = flat_pairs.neighbour.data();
-  const int npairs = static_cast<int>(flat_pairs.i.size());
+  const int *__restrict pair_i = near_pairs.i.data();
+  const int *__restrict pair_j = near_pairs.j.data();
+  const int *__restrict pair_neighbour = near_pairs.neighbour.data();
+  const int npairs = static_cast<int>(near_pairs.i.size());
   for (int p = 0; p < npairs; p++) {
     const int i = pair_i[p], j = pair_j[p], jj = pair_neighbour[p];
     const double delx = xf[3 * i + 0] - xf[3 * j + 0];

@@ -100,17 +100,21 @@ class PairGranHertzMindlin : public Pair {
   // Made on the first batched step only: set-up runs and recording runs never need it.
   std::unique_ptr<isopack::ContactBatch> batch;
   isopack::BatchParameters batch_parameters;
-  // The neighbour list flattened into pairs (update_flat_pairs()), remade when `source` may have been rebuilt.
-  struct FlatPairs {
+  // The pairs of the neighbour list that may touch, flattened (update_near_pairs()).
+  struct NearPairs {
     std::vector<int> i, j, neighbour;    // the atoms, and j's index in i's neighbour list (for the history)
+    std::vector<double> positions;       // of the local and ghost atoms when made (unless the whole list)
     const class NeighList *source = nullptr;
-  } flat_pairs;
+    double margin = 0.0;                 // gap below which a pair is kept
+    int evaluations = 0;                 // force evaluations since made
+  } near_pairs;
 
   bool contact_records_wanted() const;
   void allocate();
   void compute_batched(int eflag, const double *gradient, bool affine);
   void compute_scalar(int eflag, const double *gradient, bool affine, bool advance);
-  void update_flat_pairs();
+  void update_near_pairs();
+  void make_near_pairs();
   template <class Touching> void for_each_touching_pair(Touching &&touching);
   bool uniform_coefficients() const;
   int gather_touching_pairs(int eflag);

@@ -36,6 +36,16 @@ double relative_difference(const std::map<long, Vec3> &a, const std::map<long, V
   return max_difference(a, b) / std::max(max_abs(a), 1e-300);
 }
 
+// Two glass beads (d = 1 mm) in a periodic cube of side `box` (m), at the given positions.
+void two_bead_box(LammpsSession &session, double box, const std::string &bead_1, const std::string &bead_2)
+{
+  const std::string side = number(box);
+  session.commands("units si\natom_style sphere\natom_modify map array\nboundary p p p\ncomm_modify vel yes\n"
+                   "region box block 0 " + side + " 0 " + side + " 0 " + side + "\ncreate_box 1 box\n"
+                   "create_atoms 1 single " + bead_1 + "\ncreate_atoms 1 single " + bead_2 + "\n"
+                   "set type 1 diameter 1e-3\nset type 1 density 2500\n");
+}
+
 class PairGranHertzMindlin : public ::testing::Test {
  protected:
   void SetUp() override
@@ -52,18 +62,8 @@ TEST(PairGranHertzMindlinTwoBeads, PrescribedMotionReproducesTheLawStepByStep)
 {
   LammpsSession session;
   // bead 2 sits below-left of bead 1 with an oblique normal, both spin, bead 1 slides across.
+  two_bead_box(session, 0.004, "0.002 0.002 0.002", "0.0014431934 0.0016287956 0.0012575912");
   session.commands(R"(
-units si
-atom_style sphere
-atom_modify map array
-boundary p p p
-comm_modify vel yes
-region box block 0 0.004 0 0.004 0 0.004
-create_box 1 box
-create_atoms 1 single 0.002 0.002 0.002
-create_atoms 1 single 0.0014431934 0.0016287956 0.0012575912
-set type 1 diameter 1e-3
-set type 1 density 2500
 set atom 1 vx 0.003 vy -0.002 vz 0.001 omega 300 -100 50
 set atom 2 vx 0 vy 0 vz 0 omega -200 150 400
 pair_style gran/hertz/mindlin
@@ -110,20 +110,39 @@ fix move all nve/noforce
   EXPECT_LT(sliding_steps, compared);
 }
 
+// The pair style walks only the pairs within a margin (skin / 8) of touching, and makes that list
+// again when an atom has moved by half the margin. Here LAMMPS's list (skin 2 mm) is built once and
+// holds the pair from the start, 0.3 mm apart, beyond the margin: the beads must still collide.
+TEST(PairGranHertzMindlinTwoBeads, ContactBetweenNeighbourBuildsIsNotMissed)
+{
+  LammpsSession session;
+  two_bead_box(session, 0.006, "0.00235 0.003 0.003", "0.00365 0.003 0.003");
+  session.commands(R"(
+set atom 1 vx 1.0
+set atom 2 vx -1.0
+pair_style gran/hertz/mindlin
+pair_coeff * * 70e9 0.3 0.3 0.0
+neighbor 2e-3 bin
+neigh_modify delay 0 every 1 check yes
+timestep 1e-7
+fix move all nve/sphere
+run 2500
+)");
+  // builds during the run (LAMMPS does not count the set-up one)
+  EXPECT_EQ(session.lmp->neighbor->ncalls, 0) << "LAMMPS's list must not have been rebuilt";
+  const auto v = session.gather_vec3("v");
+  // elastic (zeta = 0), head-on: the beads swap velocities (to the integration error); had the
+  // contact been missed, they would have passed through each other unchanged
+  EXPECT_NEAR(v.at(1)[0], -1.0, 1e-3);
+  EXPECT_NEAR(v.at(2)[0], 1.0, 1e-3);
+}
+
 TEST(PairGranHertzMindlinTwoBeads, PressureAndEnergyOfAStaticPair)
 {
   LammpsSession session;
+  two_bead_box(session, 0.004, "0.002 0.002 0.002", "0.003 0.002 0.002");
   session.commands(R"(
-units si
-atom_style sphere
-boundary p p p
-comm_modify vel yes
-region box block 0 0.004 0 0.004 0 0.004
-create_box 1 box
-create_atoms 1 single 0.002 0.002 0.002
-create_atoms 1 single 0.003 0.002 0.002
 set type 1 diameter 1.00001e-3
-set type 1 density 2500
 pair_style gran/hertz/mindlin
 pair_coeff * * 70e9 0.3 0.3 0.5
 run 0
