@@ -463,6 +463,24 @@ inline void add_pair_loads(double *__restrict f, double *__restrict torque, int 
 }
 }    // namespace
 
+namespace {
+// Forces, torques and history of a batch to the atoms and the contacts, in gather order. A free
+// function with restrict pointers and no calls: the compiler need not reload the batch after every
+// store to f.
+void scatter_batch(const ContactBatch *__restrict b, int count, double *__restrict f, double *__restrict torque,
+                   int nlocal, int newton_pair)
+{
+  for (int k = 0; k < count; k++) {
+    const int i = b->i[k], j = b->j[k];
+    b->store_history(k, b->history_location[k]);
+    const double force_on_i[3] = {b->fx[k], b->fy[k], b->fz[k]};
+    const double torque_on_i[3] = {b->tix[k], b->tiy[k], b->tiz[k]};
+    const double torque_on_j[3] = {b->tjx[k], b->tjy[k], b->tjz[k]};
+    add_pair_loads(f, torque, i, j, newton_pair || j < nlocal, force_on_i, torque_on_i, torque_on_j);
+  }
+}
+}    // namespace
+
 void PairGranHertzMindlin::compute_batched(int eflag, const double *gradient, bool affine)
 {
   if (!batch) batch = std::make_unique<ContactBatch>();
@@ -538,19 +556,10 @@ void PairGranHertzMindlin::flush_batch(int count, int eflag)
 {
   ContactBatch &b = *batch;
   evaluate_batch(&b, count, batch_parameters);
-  double *f = atom->f[0];
-  double *torque = atom->torque[0];
-  const int nlocal = atom->nlocal;
-  const int newton_pair = force->newton_pair;
-  for (int k = 0; k < count; k++) {
-    const int i = b.i[k], j = b.j[k];
-    b.store_history(k, b.history_location[k]);
-    const double force_on_i[3] = {b.fx[k], b.fy[k], b.fz[k]};
-    const double torque_on_i[3] = {b.tix[k], b.tiy[k], b.tiz[k]};
-    const double torque_on_j[3] = {b.tjx[k], b.tjy[k], b.tjz[k]};
-    add_pair_loads(f, torque, i, j, newton_pair || j < nlocal, force_on_i, torque_on_i, torque_on_j);
-    if (sum_stiffness || evflag) tally_batch_entry(k, eflag);
-  }
+  scatter_batch(&b, count, atom->f[0], atom->torque[0], atom->nlocal, force->newton_pair);
+  // after the scatter, in the same order: the sums are the scalar loop's
+  if (sum_stiffness || evflag)
+    for (int k = 0; k < count; k++) tally_batch_entry(k, eflag);
 }
 
 void PairGranHertzMindlin::tally_batch_entry(int k, int eflag)
