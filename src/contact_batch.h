@@ -55,8 +55,15 @@ struct alignas(64) ContactBatch {
   double nx[BATCH], ny[BATCH], nz[BATCH], overlap[BATCH], distance[BATCH], contact_radius[BATCH],
       normal_force[BATCH];
   // bookkeeping
-  int i[BATCH], j[BATCH];
+  int atoms[BATCH][2];    // i, j (written with one 8-byte store)
   double *history_location[BATCH];
+
+  void set_atoms(int k, int i, int j)
+  {
+    const unsigned long long both =
+        static_cast<unsigned int>(i) | static_cast<unsigned long long>(static_cast<unsigned int>(j)) << 32;
+    std::memcpy(atoms[k], &both, sizeof both);
+  }
 
   // delta = x_i - x_j; v, omega: the three components of each grain
   void set_contact(int k, double dx, double dy, double dz, const double *v_i, const double *v_j,

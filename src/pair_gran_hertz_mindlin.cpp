@@ -471,7 +471,7 @@ void scatter_batch(const ContactBatch *__restrict b, int count, double *__restri
                    int nlocal, int newton_pair)
 {
   for (int k = 0; k < count; k++) {
-    const int i = b->i[k], j = b->j[k];
+    const int i = b->atoms[k][0], j = b->atoms[k][1];
     b->store_history(k, b->history_location[k]);
     const double force_on_i[3] = {b->fx[k], b->fy[k], b->fz[k]};
     const double torque_on_i[3] = {b->tix[k], b->tiy[k], b->tiz[k]};
@@ -529,8 +529,7 @@ int PairGranHertzMindlin::gather_touching_pairs(int eflag)
   int count = 0;
   for_each_touching_pair([&](int i, int j, double delx, double dely, double delz, double, double *history) {
     const int k = count++;
-    b.i[k] = i;
-    b.j[k] = j;
+    b.set_atoms(k, i, j);
     b.history_location[k] = history;
     b.set_contact(k, delx, dely, delz, &vf[3 * i], &vf[3 * j], &wf[3 * i], &wf[3 * j], radius[i], radius[j], rmass[i],
                   rmass[j]);
@@ -565,7 +564,7 @@ void PairGranHertzMindlin::flush_batch(int count, int eflag)
 void PairGranHertzMindlin::tally_batch_entry(int k, int eflag)
 {
   const ContactBatch &b = *batch;
-  const int i = b.i[k], j = b.j[k];
+  const int i = b.atoms[k][0], j = b.atoms[k][1];
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
   const tagint *tag = atom->tag;
