@@ -379,9 +379,7 @@ void PairGranHertzMindlin::make_near_pairs()
   NearPairs &near = near_pairs;
   near.source = list;
   near.evaluations = 0;
-  near.i.clear();
-  near.j.clear();
-  near.neighbour.clear();
+  near.pairs.clear();
   const bool whole_list = near.margin >= neighbor->skin;
   const double *xf = atom->x[0];
   const double *radius = atom->radius;
@@ -395,9 +393,7 @@ void PairGranHertzMindlin::make_near_pairs()
       const double delz = xf[3 * i + 2] - xf[3 * j + 2];
       const double reach = radius[i] + radius[j] + near.margin;
       if (whole_list || delx * delx + dely * dely + delz * delz < reach * reach) {
-        near.i.push_back(i);
-        near.j.push_back(j);
-        near.neighbour.push_back(jj);
+        near.pairs.push_back({i, j, &fix_history->firstflag[i][jj], &fix_history->firstvalue[i][HISTORY_SIZE * jj]});
       } else if (fix_history->firstflag[i][jj]) {
         // apart by more than the margin: as the walk would, it comes apart
         fix_history->firstflag[i][jj] = 0;
@@ -418,21 +414,17 @@ inline void PairGranHertzMindlin::for_each_touching_pair(Touching &&touching)
   // LAMMPS's per-atom 2d arrays are contiguous: a flat pointer spares the row loads.
   const double *__restrict xf = atom->x[0];
   const double *__restrict radius = atom->radius;
-  int *const *touch_of = fix_history->firstflag;
-  double *const *history_of = fix_history->firstvalue;
-  const int *__restrict pair_i = near_pairs.i.data();
-  const int *__restrict pair_j = near_pairs.j.data();
-  const int *__restrict pair_neighbour = near_pairs.neighbour.data();
-  const int npairs = static_cast<int>(near_pairs.i.size());
+  const NearPairs::Pair *__restrict pairs = near_pairs.pairs.data();
+  const int npairs = static_cast<int>(near_pairs.pairs.size());
   for (int p = 0; p < npairs; p++) {
-    const int i = pair_i[p], j = pair_j[p], jj = pair_neighbour[p];
+    const int i = pairs[p].i, j = pairs[p].j;
     const double delx = xf[3 * i + 0] - xf[3 * j + 0];
     const double dely = xf[3 * i + 1] - xf[3 * j + 1];
     const double delz = xf[3 * i + 2] - xf[3 * j + 2];
     const double rsq = delx * delx + dely * dely + delz * delz;
     const double radsum = radius[i] + radius[j];
-    int &touch = touch_of[i][jj];
-    double *history_values = &history_of[i][HISTORY_SIZE * jj];
+    int &touch = *pairs[p].touch;
+    double *history_values = pairs[p].history;
     if (rsq >= radsum * radsum) {
       if (touch) {
         touch = 0;

@@ -102,7 +102,14 @@ class PairGranHertzMindlin : public Pair {
   isopack::BatchParameters batch_parameters;
   // The pairs of the neighbour list that may touch, flattened (update_near_pairs()).
   struct NearPairs {
-    std::vector<int> i, j, neighbour;    // the atoms, and j's index in i's neighbour list (for the history)
+    // the atoms, and their contact flag and history in fix NEIGH_HISTORY's arrays (which it remakes only
+    // after LAMMPS has rebuilt its list, and then so are these); one array: few base registers in the walk
+    struct Pair {
+      int i, j;
+      int *touch;
+      double *history;
+    };
+    std::vector<Pair> pairs;
     std::vector<double> positions;       // of the local and ghost atoms when made (unless the whole list)
     const class NeighList *source = nullptr;
     double margin = 0.0;                 // gap below which a pair is kept
