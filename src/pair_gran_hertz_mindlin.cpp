@@ -125,10 +125,11 @@ void PairGranHertzMindlin::allocate()
 void PairGranHertzMindlin::settings(int narg, char **arg)
 {
   const char *expected = "expected: pair_style gran/hertz/mindlin [coulomb elastic|total] "
-                         "[rescale yes|no] [affine yes|no] [dissipation yes|no]";
+                         "[rescale yes|no] [affine yes|no] [dissipation yes|no] [near yes|no]";
   for (int iarg = 0; iarg < narg; iarg += 2) {
     const std::string keyword = arg[iarg];
-    if (keyword != "coulomb" && keyword != "rescale" && keyword != "affine" && keyword != "dissipation")
+    if (keyword != "coulomb" && keyword != "rescale" && keyword != "affine" && keyword != "dissipation" &&
+        keyword != "near")
       error->all(FLERR, "Unknown pair_style gran/hertz/mindlin keyword '{}'; {}", keyword, expected);
     if (iarg + 1 >= narg)
       error->all(FLERR, "Pair_style gran/hertz/mindlin keyword '{}' needs a value; {}", keyword, expected);
@@ -141,6 +142,7 @@ void PairGranHertzMindlin::settings(int narg, char **arg)
       const bool flag = utils::logical(FLERR, value, false, lmp) != 0;
       if (keyword == "rescale") options.rescale = flag;
       else if (keyword == "dissipation") options.track_dissipation = flag;
+      else if (keyword == "near") near_pairs.enabled = flag;
       else affine_flag = flag ? 1 : 0;
     }
   }
@@ -356,11 +358,14 @@ double largest_coordinate_change_sq(const double *__restrict now, const double *
 // since neighbor->ncalls restarts at each run) or when some atom, local or ghost, has moved by half
 // the margin, so that no pair left out can touch. The margin grows where that happens within a few
 // steps, up to the skin (all of LAMMPS's list, no check), and shrinks where the list lives long.
+// `pair_style ... near no` makes the margin the skin: the walk then covers LAMMPS's whole list.
 void PairGranHertzMindlin::update_near_pairs()
 {
   NearPairs &near = near_pairs;
   const double skin = neighbor->skin;
-  if (near.margin == 0.0) near.margin = skin / 8.0;
+  if (!near.enabled) near.margin = skin;
+  else if (near.margin == 0.0) near.margin = skin / 8.0;
+  else if (update->setupflag) near.margin = MIN(MAX(near.margin, skin / 32.0), skin);    // the skin may have changed
   const int coordinates = 3 * (atom->nlocal + atom->nghost);
   near.evaluations++;
   const bool list_rebuilt = neighbor->ago == 0 || update->setupflag || near.source != list;

@@ -113,6 +113,7 @@ class PairGranHertzMindlin : public Pair {
     std::vector<double> positions;       // of the local and ghost atoms when made (unless the whole list)
     const class NeighList *source = nullptr;
     double margin = 0.0;                 // gap below which a pair is kept
+    bool enabled = true;                 // pair_style keyword near
     int evaluations = 0;                 // force evaluations since made
   } near_pairs;
 

@@ -285,6 +285,29 @@ TEST_F(PairGranHertzMindlin, NewtonOnEqualsNewtonOff)
   EXPECT_NEAR(on.at(-1)[1] / off.at(-1)[1], 1.0, 1e-9);
 }
 
+// The near-pair walk (default) against LAMMPS's whole list (near no): the same bits. A skin of half a
+// diameter puts the second neighbours of the FCC packing in LAMMPS's list but not among the near
+// pairs; fast grains (about 2 m/s) open and close contacts and make the near pairs be made again by
+// their displacement check several times, with the margin growing; then a run with another skin.
+TEST_F(PairGranHertzMindlin, NearPairsChangeNothing)
+{
+  auto state = [&](const std::string &near) {
+    LammpsSession session;
+    session.commands(packing_setup(data) + "neighbor 5e-4 bin\npair_style gran/hertz/mindlin near " + near +
+                     "\n" + GLASS_COEFF + "0.3 0.5\nchange_box all x scale 1.15 y scale 1.15 z scale 1.15 remap\n"
+                     "velocity all create 1e18 4928 dist gaussian\n"
+                     "fix integrate all nve/sphere\nrun 4000\nneighbor 3e-5 bin\nrun 1000\n");
+    auto x = session.gather_vec3("x");
+    const auto v = session.gather_vec3("v");
+    for (const auto &[id, value] : v) x[-id] = value;    // velocities ride along under negated keys
+    x[0] = {session.equal("press"), session.equal("pe"), 0.0};
+    return x;
+  };
+  const auto near = state("yes"), whole = state("no");
+  EXPECT_GT(near.at(0)[1], 0.0) << "contacts at the end";
+  EXPECT_EQ(max_difference(near, whole), 0.0);
+}
+
 TEST_F(PairGranHertzMindlin, OneRankEqualsTwoRanks)
 {
   int nprocs = 1;
@@ -369,6 +392,9 @@ TEST_F(PairGranHertzMindlin, BadInputIsRefusedWithMessage)
   EXPECT_NE(session.error_of("pair_coeff * * 70e9 0.3 0.3 -2").find("damping ratio zeta = -2"), std::string::npos);
   EXPECT_NE(session.error_of("pair_coeff * * 70e9 abc 0.3 0.5").find("abc"), std::string::npos);
   EXPECT_NE(session.error_of("pair_style gran/hertz/mindlin rescale maybe").find("maybe"), std::string::npos);
+  EXPECT_NE(session.error_of("pair_style gran/hertz/mindlin near often").find("often"), std::string::npos);
+  EXPECT_NE(session.error_of("pair_style gran/hertz/mindlin near").find("keyword 'near' needs a value"),
+            std::string::npos);
   EXPECT_NE(session.error_of("pair_style gran/hertz/mindlin coulomb viscous").find("expected elastic or total"),
             std::string::npos);
   EXPECT_NE(session.error_of("pair_style gran/hertz/mindlin spin yes").find("Unknown pair_style gran/hertz/mindlin keyword 'spin'"),
