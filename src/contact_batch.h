@@ -34,8 +34,8 @@ inline void store_pair(double *to, DoublePair pair)
 }
 
 struct alignas(64) ContactBatch {
-  // in: records of four values, each written with two 16-byte stores (the kernel's loads
-  // de-interleave them); 20 values in 10 stores
+  // in: records of four values, each written with two 16-byte stores (unpack_batch() de-interleaves
+  // them); 20 values in 10 stores
   double separation[BATCH][4];       // x_i - x_j, then the z component of v_i - v_j
   double velocity_mass[BATCH][4];    // x and y components of v_i - v_j, m_i, m_j
   double grain_i[BATCH][4];          // omega_i, R_i

@@ -458,9 +458,7 @@ inline void add_pair_loads(double *__restrict f, double *__restrict torque, int 
     torque[3 * j + d] += torque_j[d];
   }
 }
-}    // namespace
 
-namespace {
 // Forces, torques and history of a batch to the atoms and the contacts, in gather order. A free
 // function with restrict pointers and no calls: the compiler need not reload the batch after every
 // store to f.

@@ -3,6 +3,8 @@
   bench_pair.py coefficients DATA   shell assignments of the equivalent coefficients of the three styles
   bench_pair.py table LOG_DIR       ns per atom-step (whole loop and Pair section) and ratios, per rank count
   bench_pair.py lines PLUGIN        (stdin: perf annotate --stdio) share of samples per source line
+  bench_pair.py gaps DATA           the pairs LAMMPS's list holds (gap below the skin of run_pair.lmp):
+                                    the share that touch and that gran/hertz/mindlin's near pairs keep
 
 Equivalences (physics.md section 1, identical glass beads):
   gran/hertz/mindlin : E nu mu zeta, damping force 2 zeta sqrt(m* K_N) v_n, K_N = 2 E* sqrt(R* h).
@@ -54,15 +56,34 @@ def read_packing(path):
     return np.array(sides), atoms[:, 2], atoms[:, 3], atoms[:, 4:7]
 
 
-def contact_overlaps(sides, diameters, positions):
+def pair_gaps(sides, diameters, positions, reach=0.0):
+    """Surface gaps (negative: overlaps) of the pairs closer than the largest diameter + reach."""
     radii = 0.5 * diameters
     wrapped = np.mod(positions, sides)
     tree = cKDTree(wrapped, boxsize=sides)
-    pairs = tree.query_pairs(r=diameters.max(), output_type="ndarray")
+    pairs = tree.query_pairs(r=diameters.max() + reach, output_type="ndarray")
     delta = wrapped[pairs[:, 0]] - wrapped[pairs[:, 1]]
     delta -= sides * np.round(delta / sides)
-    overlap = radii[pairs[:, 0]] + radii[pairs[:, 1]] - np.linalg.norm(delta, axis=1)
-    return overlap[overlap > 0.0]
+    return np.linalg.norm(delta, axis=1) - radii[pairs[:, 0]] - radii[pairs[:, 1]]
+
+
+def contact_overlaps(sides, diameters, positions):
+    gaps = pair_gaps(sides, diameters, positions)
+    return -gaps[gaps < 0.0]
+
+
+SKIN = 1.0e-4    # neighbor 1.0e-4 bin in run_pair.lmp
+
+
+def gaps(data_path):
+    sides, diameters, _, positions = read_packing(data_path)
+    gap = pair_gaps(sides, diameters, positions, SKIN)
+    listed = gap[gap < SKIN]
+    print(f"pairs in LAMMPS's list (gap < skin = {SKIN:g} m): {listed.size}; touching: "
+          f"{np.count_nonzero(listed < 0.0) / listed.size:.3f} of them")
+    for fraction in (1 / 32, 1 / 16, 1 / 8, 1 / 4, 1 / 2):
+        kept = np.count_nonzero(listed < fraction * SKIN) / listed.size
+        print(f"  near pairs with margin skin/{round(1 / fraction)}: {kept:.3f} of the list")
 
 
 def tsuji_alpha(restitution):
@@ -189,7 +210,7 @@ def source_lines(plugin):
 
 
 if __name__ == "__main__":
-    commands = {"coefficients": coefficients, "table": table, "lines": source_lines}
+    commands = {"coefficients": coefficients, "table": table, "lines": source_lines, "gaps": gaps}
     if len(sys.argv) != 3 or sys.argv[1] not in commands:
         raise SystemExit(__doc__)
     commands[sys.argv[1]](sys.argv[2])
