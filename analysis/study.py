@@ -34,6 +34,8 @@ def parse(argv):
     parser.add_argument("--pmax", type=float, help="top of the A-D and A0 cycles, Pa (default 1e8)")
     parser.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
                         help="a deck variable for every job (doc/study.md), e.g. --var zeta 0.3")
+    parser.add_argument("--assemble-only", action="store_true",
+                        help="assemble the initial states only (no cycle); a later run without it cycles them")
     parser.add_argument("--dry-run", action="store_true", help="list the jobs and their commands, run nothing")
     parser.add_argument("--quiet", action="store_true", help="report states only, not every progress line")
     return parser.parse_args(argv)
@@ -54,6 +56,10 @@ def study_jobs(series_names, samples, n, pmax=None):
 def main(argv=None):
     args = parse(sys.argv[1:] if argv is None else argv)
     jobs = study_jobs(args.series, args.samples, args.n, args.pmax)
+    if args.assemble_only:
+        jobs = [job for job in jobs if job.source is None]
+        for job in jobs:
+            job.cycle = False
     missing = sorted({job.source for job in jobs if job.source and job.source not in args.series})
     if missing:
         print(f"study: series {' '.join(missing)} are not selected: their assembled states must already be in "

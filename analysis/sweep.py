@@ -1,0 +1,111 @@
+"""python -m analysis.sweep: a documented sweep of an assembling protocol (doc/validation.md).
+
+Each variant is a set of deck variables (NAME=VALUE[,NAME=VALUE...]; `default` for none). For every
+variant the protocol's initial state is assembled for `--samples` samples of `--n` beads (the
+study's seeds, so variant and study samples share their gas) into OUT/<variant>/, resumable like the
+study; then one Markdown table row per variant gives mean ± sd over samples of Phi, z*, x0, Z(2),
+M1, M2, the steps and whether every sample reached equilibrium, with Table I's row under it.
+
+    python -m analysis.sweep --series D --n 1000 --samples 3 --out results/sweep-D \\
+        --variant imax=1e-3 --variant imax=3e-4 --variant imax=1e-4
+"""
+import argparse
+import os
+import sys
+
+from . import runner
+from .reference import TABLE_COLUMNS, TABLE_I
+
+DIGITS = {"phi": 4, "zstar": 3, "x0": 1, "Z2": 2, "M1": 3, "M2": 3}
+SCALE = {"x0": 100.0}
+
+
+def parse_variant(text):
+    """'imax=1e-4,phi_switch=0.5' -> {'imax': '1e-4', 'phi_switch': '0.5'}; 'default' -> {}."""
+    if text == "default":
+        return {}
+    variables = {}
+    for item in text.split(","):
+        name, sep, value = item.partition("=")
+        if not sep or not name or not value:
+            raise argparse.ArgumentTypeError(f"variant '{text}': expected NAME=VALUE[,NAME=VALUE...] or 'default'")
+        variables[name] = value
+    return variables
+
+
+def variant_label(variables):
+    return "_".join(f"{name}{value}" for name, value in variables.items()) or "default"
+
+
+def parse(argv):
+    parser = argparse.ArgumentParser(prog="python -m analysis.sweep", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--series", required=True, choices=["A", "B", "C", "D"], help="protocol swept")
+    parser.add_argument("--n", type=int, default=1000, help="beads per sample")
+    parser.add_argument("--samples", type=int, default=3, help="samples per variant")
+    parser.add_argument("--variant", action="append", required=True, metavar="NAME=VALUE[,...]|default")
+    parser.add_argument("--out", required=True, help="sweep directory (one run directory per variant)")
+    parser.add_argument("--jobs", type=int, default=1, help="samples run at once")
+    parser.add_argument("--table-only", action="store_true", help="print the table of what is there, run nothing")
+    args = parser.parse_args(argv)
+    if args.n < 2 or args.samples < 1:
+        parser.error("--n must be >= 2 and --samples >= 1")
+    try:
+        args.variant = [parse_variant(text) for text in args.variant]
+    except argparse.ArgumentTypeError as error:
+        parser.error(str(error))
+    return args
+
+
+def variant_jobs(series, n, samples, variables):
+    return [runner.Job(series=series, sample=sample, protocol=series, n=n, seed=runner.protocol_seed(series, sample),
+                       extra=dict(variables), cycle=False) for sample in range(1, samples + 1)]
+
+
+def _cell(values, column):
+    mean, std, count = runner.mean_std([v * SCALE.get(column, 1.0) for v in values])
+    return runner._format(mean, std, count, DIGITS[column])
+
+
+def table(series, variants, out_dir):
+    """Markdown lines: one row per variant (what its run directory holds), then the paper's."""
+    lines = ["| variant | samples | Φ | z* | x0 (%) | Z(2) | M1 | M2 | steps (M) | all equilibrated |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for variables in variants:
+        summary = os.path.join(out_dir, variant_label(variables), "summary.tsv")
+        rows = [row for row in runner.read_summary(summary) if row["leg"] == "assemble"] \
+            if os.path.exists(summary) else []
+        cells = [_cell([row[c] for row in rows], c) for c in TABLE_COLUMNS]
+        steps = _cell([row["steps"] / 1e6 for row in rows], "zstar") if rows else "-"
+        settled = "yes" if rows and all(row["equilibrated"] == 1.0 for row in rows) else "no"
+        name = ", ".join(f"{k} = {v}" for k, v in variables.items()) or "default"
+        lines.append(f"| {name} | {len(rows)} | " + " | ".join(cells) + f" | {steps} | {settled} |")
+    paper = TABLE_I[series]
+    cells = []
+    for column in TABLE_COLUMNS:
+        value, sd = paper[column]
+        scale = SCALE.get(column, 1.0)
+        cells.append(f"{value * scale:.{DIGITS[column]}f}" + (f" ± {sd * scale:.{DIGITS[column]}f}" if sd else ""))
+    lines.append("| paper II | 5 | " + " | ".join(cells) + " | | |")
+    return lines
+
+
+def main(argv=None):
+    args = parse(sys.argv[1:] if argv is None else argv)
+    failures = {}
+    if not args.table_only:
+        progress = runner.Progress(quiet_thermo=True)
+        for variables in args.variant:
+            run_dir = os.path.join(args.out, variant_label(variables))
+            os.makedirs(run_dir, exist_ok=True)
+            jobs = variant_jobs(args.series, args.n, args.samples, variables)
+            failures.update({f"{variant_label(variables)}/{k}": v
+                             for k, v in runner.run_jobs(jobs, run_dir, args.jobs, progress).items()})
+    print(f"Protocol {args.series}, {args.n} beads x {args.samples} samples (mean ± sd over samples):")
+    print("\n".join(table(args.series, args.variant, args.out)))
+    for name, message in failures.items():
+        print(f"sweep: {name} failed: {message}", file=sys.stderr)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
