@@ -1,4 +1,5 @@
-"""Command line: python3 -m analysis RUN_DIR... [--out DIR] [--only FIGURE...]."""
+"""Command line: python3 -m analysis RUN_DIR... [--out DIR] [--only FIGURE...]; a RUN_DIR may be a reference
+dataset (analysis/dataset.py)."""
 import argparse
 import os
 import sys
@@ -12,8 +13,8 @@ from .tables import checks, energy_rows, write_states, write_table_one
 
 def parse(argv):
     parser = argparse.ArgumentParser(prog="analysis", description="Tables, figures and report.md for IsoPack "
-                                     "runs (doc/analysis.md). Without --out each run is analysed on its own "
-                                     "into RUN_DIR/analysis; with --out the runs are pooled.")
+                                     "runs or reference datasets (doc/analysis.md). Without --out each run is "
+                                     "analysed on its own into RUN_DIR/analysis; with --out the runs are pooled.")
     parser.add_argument("runs", nargs="+", metavar="RUN_DIR")
     parser.add_argument("--out", help="output directory (pools all runs given)")
     parser.add_argument("--only", nargs="+", choices=sorted(FIGURES), metavar="FIGURE",

@@ -1,7 +1,10 @@
-"""report.md: one page per run linking the figures and tables, with the checks and the cycle balance."""
+"""report.md: one page per run linking the figures and tables, with the checks, the cycle balance and landmarks."""
 import os
 
 from .figures import CAPTIONS
+from .runner import comparison_with_paper
+
+LANDMARK_COLUMNS = ("phi", "zstar", "x0", "Z2", "M1", "M2")    # the summary columns comparison_with_paper reads
 
 
 def _pm(pair, digits=3):
@@ -9,18 +12,39 @@ def _pm(pair, digits=3):
     return f"{mean:.{digits}e} ± {std:.{digits}e}"
 
 
+def _source_sentence(analysis):
+    compact = sum(1 for state in analysis.states if state.compact)
+    source = "Every quantity below is recomputed from the grain and contact dumps (doc/analysis.md)"
+    if compact:
+        source = (f"Every quantity below was computed from the grain and contact dumps; for {compact} of "
+                  f"{len(analysis.states)} states when their reference dataset was exported, and it is read from "
+                  "states/<state>.npz (doc/analysis.md, \"Reference datasets\")")
+    return source + ("; summary.tsv is only read for the pressure, the material, the bookkeeping and the cycle "
+                     "landmarks.")
+
+
+def landmark_lines(analysis):
+    """z* and x0 at the top, z* and the change of Phi after the cycle, broken and unconverged states."""
+    rows = [state.row for state in analysis.states]
+    missing = [name for name in LANDMARK_COLUMNS if any(name not in row for row in rows)]
+    if missing:
+        return [f"summary.tsv has no column '{missing[0]}': no landmarks"]
+    return comparison_with_paper(rows)
+
+
 def write_report(analysis, out_dir, figure_paths, table_paths, checks, energy_rows, run_dirs):
     path = os.path.join(out_dir, "report.md")
     lines = ["# IsoPack analysis report", "",
              "Runs: " + ", ".join(f"`{r}`" for r in run_dirs) + f"; {len(analysis.states)} states, series "
              + ", ".join(analysis.series_names()) + ".",
-             "Every quantity below is recomputed from the grain and contact dumps (doc/analysis.md); "
-             "summary.tsv is only read for the pressure, the material and the bookkeeping.", "",
-             "## Table I: initial states", ""]
+             _source_sentence(analysis), "", "## Table I: initial states", ""]
     with open(os.path.join(out_dir, "table1.md")) as table:
         lines += table.read().splitlines()
     lines += ["", "Files: " + ", ".join(f"[{os.path.basename(p)}]({os.path.relpath(p, out_dir)})"
                                         for p in table_paths), ""]
+    lines += ["## Cycle landmarks (summary.tsv)", "",
+              "As the drivers print them (analysis/runner.py), from the summary rows that compute packing wrote, "
+              "not recomputed:", "", "```"] + landmark_lines(analysis) + ["```", ""]
     lines += ["## Energy balance of the cycle (eq. 14)", "",
               "Δw̃_ext = (π/6)∫ΔΦ_irr dP/(ẼΦ²) must cover the change of elastic energy Δw̃_el and of the "
               "potential energy of the imposed pressure Δw̃_pot = (π/6)(P0/Ẽ)(1/Φ_end − 1/Φ_start); the rest "

@@ -1,0 +1,166 @@
+"""Reference datasets: runs kept in a compact, committable form (doc/analysis.md, "Reference datasets").
+
+    /usr/bin/python3 -m analysis.dataset export RUN_DIR... DEST [--series NAME...] [--seed N]
+
+DEST receives the runs' summary.tsv rows (merged with the rows already there, a row of the same state
+replaced), one states/<stem>.npz per state (what the analysis computed from the dumps:
+analyse.write_compact) and jobs.tsv (one row per series-sample). `python3 -m analysis DEST` then
+analyses DEST as it would the runs. Jobs finished at different times or on other machines are added
+one export at a time.
+"""
+import argparse
+import csv
+import os
+import platform
+import socket
+import subprocess
+import sys
+import time
+
+from . import AnalysisError
+from .analyse import compact_path, make_gap_grid, prediction_references, state_result, summary_rows, write_compact
+from .runner import root_dir, stem_key
+
+JOB_COLUMNS = ["series", "sample", "states", "steps", "wall_s", "commit", "host", "cpu", "exported"]
+
+
+def export(run_dirs, dest, series=None, seed=1):
+    """Writes the states of `run_dirs` (those of `series` only, if given) into the dataset `dest`;
+    returns (states exported, rows of dest's summary.tsv that they replaced)."""
+    _refuse_own_run(run_dirs, dest)
+    rows = _selected_rows(run_dirs, series)
+    os.makedirs(os.path.join(dest, "states"), exist_ok=True)
+    references = prediction_references([(run_dir, row) for run_dir, row, _ in rows])
+    gap_grid = make_gap_grid()
+    for run_dir, row, _ in rows:
+        result = state_result(run_dir, row, gap_grid, (run_dir, row["state"]) in references, seed)
+        write_compact(result, compact_path(dest, row["state"]), seed)
+    # the tables last: a row never names a state file not yet written
+    header, kept, replaced = _merged_summary(dest, rows)
+    _write_table(os.path.join(dest, "summary.tsv"), header, kept)
+    jobs = {(text["series"], text["sample"]) for _, _, text in rows}
+    _write_jobs(dest, kept, jobs)
+    return len(rows), replaced
+
+
+def _refuse_own_run(run_dirs, dest):
+    for run_dir in run_dirs:
+        if os.path.realpath(run_dir) == os.path.realpath(dest):
+            raise AnalysisError(f"{dest}: the dataset must not be the run directory itself")
+
+
+def _selected_rows(run_dirs, series):
+    """(run_dir, typed row, row as written) of every state to export."""
+    rows = []
+    for run_dir in run_dirs:
+        typed = [row for _, row in summary_rows([run_dir])]
+        _, texts = _read_table(os.path.join(run_dir, "summary.tsv"))
+        rows += [(run_dir, row, text) for row, text in zip(typed, texts) if not series or row["series"] in series]
+    if not rows:
+        raise AnalysisError(f"{', '.join(run_dirs)}: no state of series {' '.join(series)}")
+    return rows
+
+
+def _merged_summary(dest, rows):
+    """dest's summary.tsv with the exported rows in place of those of the same state, in state order;
+    columns: dest's, then any new ones (a cell a row lacks is nan)."""
+    header, kept = _read_table(os.path.join(dest, "summary.tsv"))
+    exported = {text["state"]: text for _, _, text in rows}
+    replaced = sum(1 for row in kept if row["state"] in exported)
+    kept = [row for row in kept if row["state"] not in exported] + list(exported.values())
+    for _, _, text in rows:
+        header += [name for name in text if name not in header]
+    kept.sort(key=lambda row: stem_key(row["state"]))
+    return header, kept, replaced
+
+
+def _write_jobs(dest, summary, jobs):
+    """jobs.tsv: the rows of `jobs` (series, sample) made again from dest's summary, the others kept."""
+    path = os.path.join(dest, "jobs.tsv")
+    _, known = _read_table(path)
+    table = {(row["series"], row["sample"]): row for row in known}
+    provenance = {"commit": git_commit(), "host": socket.gethostname(), "cpu": cpu_model(),
+                  "exported": time.strftime("%Y-%m-%d")}
+    for series, sample in jobs:
+        states = [row for row in summary if (row["series"], row["sample"]) == (series, sample)]
+        table[(series, sample)] = dict(provenance, series=series, sample=sample, states=str(len(states)),
+                                       steps=_total(states, "steps"), wall_s=_total(states, "wall_s"))
+    ordered = sorted(table.values(), key=lambda row: (row["series"], int(row["sample"])))
+    _write_table(path, JOB_COLUMNS, ordered)
+
+
+def _total(rows, column):
+    return f"{sum(float(row.get(column, 'nan')) for row in rows):.10g}"
+
+
+def git_commit():
+    """The checkout's commit (git rev-parse --short HEAD at the repository root), or 'unknown'."""
+    try:
+        result = subprocess.run(["git", "-C", root_dir(), "rev-parse", "--short", "HEAD"], capture_output=True,
+                                text=True)
+    except OSError:
+        return "unknown"
+    return result.stdout.strip() if result.returncode == 0 else "unknown"
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as handle:
+            for line in handle:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def _read_table(path):
+    """A tab-separated table as (header, rows of text); ([], []) when there is none yet."""
+    if not os.path.isfile(path):
+        return [], []
+    with open(path, newline="") as handle:
+        reader = csv.DictReader(handle, delimiter="\t")
+        return list(reader.fieldnames or []), list(reader)
+
+
+def _write_table(path, header, rows):
+    temporary = path + ".tmp"
+    with open(temporary, "w", newline="") as out:
+        writer = csv.DictWriter(out, header, restval="nan", delimiter="\t", lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+    os.replace(temporary, path)
+
+
+def dataset_bytes(dest):
+    return sum(os.path.getsize(os.path.join(folder, name)) for folder, _, names in os.walk(dest) for name in names)
+
+
+def parse(argv):
+    parser = argparse.ArgumentParser(prog="analysis.dataset", description="Reference datasets (doc/analysis.md).")
+    commands = parser.add_subparsers(dest="command", required=True)
+    export_command = commands.add_parser("export", help="add runs' states to a dataset directory",
+                                         description="Writes DEST/summary.tsv, DEST/jobs.tsv and DEST/states/*.npz "
+                                         "from the run directories (rows of the same state are replaced).")
+    export_command.add_argument("runs", nargs="+", metavar="RUN_DIR")
+    export_command.add_argument("dest", metavar="DEST")
+    export_command.add_argument("--series", nargs="+", metavar="NAME", help="export only these series")
+    export_command.add_argument("--seed", type=int, default=1,
+                                help="seed of the rattler pushing directions (the analysis' --seed, default 1)")
+    return parser.parse_args(argv)
+
+
+def main(argv=None):
+    args = parse(sys.argv[1:] if argv is None else argv)
+    try:
+        count, replaced = export(args.runs, args.dest, args.series, args.seed)
+    except AnalysisError as error:
+        print(f"dataset: error: {error}", file=sys.stderr)
+        return 2
+    print(f"dataset: {args.dest}: {count} states exported ({replaced} replaced), "
+          f"{dataset_bytes(args.dest) / 1e6:.2f} MB in all")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
