@@ -256,3 +256,28 @@ def test_two_ranks_give_the_same_cycle_as_one(assembled, tmp_path):
         assert one["steps"] == two["steps"]
         for key in ("phi", "z", "zstar", "x0", "Z2", "meanN", "wtilde"):
             assert two[key] == pytest.approx(one[key], rel=1e-8), (one["state"], key)
+
+
+BROKEN_DECOMPRESSION = os.path.join(os.path.dirname(__file__), "fixtures", "decompression-D200")
+
+
+@pytest.mark.parametrize("imax_contract, breaks", [("1e-5", True), (None, False)])
+def test_decompression_that_broke_the_network_no_longer_does(tmp_path, imax_contract, breaks):
+    """State 06 of this D packing (31.6 -> 10 kPa) lost its network while a contraction was capped at
+    the decompression cap (imax_contract = imax_down, the old rule); capped as a compression it keeps
+    its network (doc/study.md, "Decompression")."""
+    run_dir = str(tmp_path / "run")
+    shutil.copytree(BROKEN_DECOMPRESSION, run_dir)
+    start = os.path.join(run_dir, "states", "D-1-05-down.restart")
+    extra = {"imax_contract": imax_contract} if imax_contract else {}
+    status, output = deck("cycle.lmp", os.path.join(run_dir, "cycle.log"), series="D", P0=1e3, Pmax=1e5,
+                          start=start, dir=run_dir, thermo_every=100000, **extra)
+    assert status == 0, output
+    assert "starts at state 6" in output
+    rows = {row["state"]: row for row in runner.read_summary(os.path.join(run_dir, "summary.tsv"))}
+    first = rows["D-1-06-down"]
+    assert first["equilibrated"] == 1.0
+    assert (first["broken_steps"] > 0) == breaks
+    assert ("WARNING: cycle.lmp: the contact network of D-1-06-down broke" in output) == breaks
+    if not breaks:
+        assert all(row["broken_steps"] == 0 for name, row in rows.items() if name >= "D-1-06")
