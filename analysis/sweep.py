@@ -8,6 +8,11 @@ M1, M2, the steps and whether every sample reached equilibrium, with Table I's r
 
     python -m analysis.sweep --series D --n 1000 --samples 3 --out results/sweep-D \\
         --variant imax=1e-3 --variant imax=3e-4 --variant imax=1e-4
+    python -m analysis.sweep --series C --n 4000 --samples 1 --dense results/n4000 --out results/sweep-C \\
+        --variant c_dilation=0.002,c_agitation=0.1
+
+C starts from the frictionless state A of the same sample: `--dense RUN_DIR` names the run whose
+states/A-<sample>-00-assemble.restart it uses (the variants then share their dense states).
 """
 import argparse
 import os
@@ -44,11 +49,14 @@ def parse(argv):
     parser.add_argument("--samples", type=int, default=3, help="samples per variant")
     parser.add_argument("--variant", action="append", required=True, metavar="NAME=VALUE[,...]|default")
     parser.add_argument("--out", required=True, help="sweep directory (one run directory per variant)")
+    parser.add_argument("--dense", metavar="RUN_DIR", help="C: run directory holding the A states to start from")
     parser.add_argument("--jobs", type=int, default=1, help="samples run at once")
     parser.add_argument("--table-only", action="store_true", help="print the table of what is there, run nothing")
     args = parser.parse_args(argv)
     if args.n < 2 or args.samples < 1:
         parser.error("--n must be >= 2 and --samples >= 1")
+    if args.series == "C" and not args.table_only and not args.dense:
+        parser.error("--series C needs --dense RUN_DIR (the run holding states/A-<sample>-00-assemble.restart)")
     try:
         args.variant = [parse_variant(text) for text in args.variant]
     except argparse.ArgumentTypeError as error:
@@ -56,9 +64,15 @@ def parse(argv):
     return args
 
 
-def variant_jobs(series, n, samples, variables):
-    return [runner.Job(series=series, sample=sample, protocol=series, n=n, seed=runner.protocol_seed(series, sample),
-                       extra=dict(variables), cycle=False) for sample in range(1, samples + 1)]
+def variant_jobs(series, n, samples, variables, dense_dir=None):
+    jobs = []
+    for sample in range(1, samples + 1):
+        extra = dict(variables)
+        if dense_dir:
+            extra["dense"] = os.path.abspath(os.path.join(dense_dir, "states", f"A-{sample}-00-assemble.restart"))
+        jobs.append(runner.Job(series=series, sample=sample, protocol=series, n=n,
+                               seed=runner.protocol_seed(series, sample), extra=extra, cycle=False))
+    return jobs
 
 
 def _cell(values, column):
@@ -97,7 +111,7 @@ def main(argv=None):
         for variables in args.variant:
             run_dir = os.path.join(args.out, variant_label(variables))
             os.makedirs(run_dir, exist_ok=True)
-            jobs = variant_jobs(args.series, args.n, args.samples, variables)
+            jobs = variant_jobs(args.series, args.n, args.samples, variables, args.dense)
             failures.update({f"{variant_label(variables)}/{k}": v
                              for k, v in runner.run_jobs(jobs, run_dir, args.jobs, progress).items()})
     print(f"Protocol {args.series}, {args.n} beads x {args.samples} samples (mean ± sd over samples):")
