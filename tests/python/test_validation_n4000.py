@@ -1,0 +1,55 @@
+"""The committed paper-size dataset (validation/n4000, doc/validation.md): complete, small, and
+rendered by the analysis from itself alone into Table I and the cycle landmarks."""
+import os
+
+import numpy as np
+import pytest
+
+from analysis import cli, runner
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DATASET = os.path.join(ROOT, "validation", "n4000")
+BUDGET_BYTES = 40e6
+
+
+def dataset_rows():
+    return runner.read_summary(os.path.join(DATASET, "summary.tsv"))
+
+
+def test_every_state_has_its_file_and_no_dump_is_kept():
+    rows = dataset_rows()
+    assert rows, "validation/n4000/summary.tsv holds no state"
+    names = set(os.listdir(os.path.join(DATASET, "states")))
+    assert {row["state"] + ".npz" for row in rows} == names
+    size = sum(os.path.getsize(os.path.join(DATASET, "states", name)) for name in names)
+    assert size < BUDGET_BYTES
+
+
+def test_every_job_is_in_the_jobs_table_and_the_readme():
+    rows = dataset_rows()
+    jobs = {f"{row['series']}-{int(row['sample'])}" for row in rows}
+    with open(os.path.join(DATASET, "jobs.tsv")) as handle:
+        table = [line.rstrip("\n").split("\t") for line in handle][1:]
+    assert {f"{fields[0]}-{fields[1]}" for fields in table} == jobs
+    with open(os.path.join(DATASET, "README.md")) as handle:
+        readme = handle.read()
+    missing = [job for job in jobs if f"| {job} |" not in readme]
+    assert not missing, f"validation/n4000/README.md does not list the jobs {missing}"
+
+
+def test_the_dataset_alone_renders_table_one_and_the_cycle_landmarks(tmp_path):
+    rows = dataset_rows()
+    report = cli.run([DATASET], str(tmp_path))
+    with open(os.path.join(str(tmp_path), "table1.md")) as handle:
+        table = handle.read().splitlines()
+    with open(report) as handle:
+        text = handle.read()
+    assert "## Cycle landmarks" in text
+    for series in sorted({row["series"] for row in rows if row["leg"] == "assemble"}):
+        assembled = [row for row in rows if row["series"] == series and row["leg"] == "assemble"]
+        (line,) = [line for line in table if line.startswith(f"| {series} | this run |")]
+        cells = [cell.strip() for cell in line.split("|")[1:-1]]
+        assert int(cells[2]) == len(assembled)
+        phi = float(cells[4].split("±")[0])
+        assert phi == pytest.approx(np.mean([row["phi"] for row in assembled]), abs=6e-5)
+        assert f"  {series:6} {len(assembled):>2} " in text
