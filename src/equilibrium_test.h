@@ -8,7 +8,6 @@
 #ifndef ISOPACK_EQUILIBRIUM_TEST_H
 #define ISOPACK_EQUILIBRIUM_TEST_H
 
-#include <algorithm>
 #include <cmath>
 
 namespace isopack {
@@ -40,6 +39,13 @@ struct EquilibriumReport {
   bool static_criteria() const { return force_ok && moment_ok && stress_ok; }
 };
 
+// The larger of a and b, and NaN if either is NaN: std::max(0.0, NaN) is 0, which would let a NaN
+// force or stress pass for zero (a NaN ratio then fails its criterion, as it must).
+inline double max_or_nan(double a, double b)
+{
+  return (std::isnan(b) || b > a) ? b : a;
+}
+
 inline double mean_target(const PackingMeasurement &m)
 {
   return (m.target[0] + m.target[1] + m.target[2]) / 3.0;
@@ -48,7 +54,7 @@ inline double mean_target(const PackingMeasurement &m)
 inline double relative_stress_error(const PackingMeasurement &m)
 {
   double error = 0.0;
-  for (int k = 0; k < 3; k++) error = std::max(error, std::fabs(m.stress[k] - m.target[k]) / m.target[k]);
+  for (int k = 0; k < 3; k++) error = max_or_nan(error, std::fabs(m.stress[k] - m.target[k]) / m.target[k]);
   return error;
 }
 

@@ -21,6 +21,7 @@
 #include "update.h"
 #include "variable.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -33,6 +34,24 @@ namespace {
 constexpr double SPHERE_INERTIA = 0.4;    // I = 0.4 m r^2
 
 const char *const AXIS_NAME[3] = {"x", "y", "z"};
+
+// What is not finite on one grain, as bits of NONFINITE_NAME.
+const char *const NONFINITE_NAME[5] = {"position", "velocity", "spin", "force", "torque"};
+int nonfinite_kinds(const double *x, const double *v, const double *omega, const double *f, const double *torque)
+{
+  const double *values[5] = {x, v, omega, f, torque};
+  int kinds = 0;
+  for (int q = 0; q < 5; q++)
+    if (!std::isfinite(values[q][0]) || !std::isfinite(values[q][1]) || !std::isfinite(values[q][2])) kinds |= 1 << q;
+  return kinds;
+}
+
+std::string join_tags(const std::vector<tagint> &tags)
+{
+  std::string text;
+  for (const tagint tag : tags) text += (text.empty() ? "" : " ") + std::to_string(tag);
+  return text;
+}
 
 }    // namespace
 
@@ -52,18 +71,25 @@ FixPressQuasistatic::FixPressQuasistatic(LAMMPS *lmp, int narg, char **arg) :
     auto need = [&](int n) {
       if (iarg + n >= narg) error->all(FLERR, "fix press/quasistatic: keyword '{}' needs {} value(s); {}", key, n, usage);
     };
+    // a target given twice (iso and x, or x twice) would silently override the first
+    auto give = [&](int k) {
+      if (given[k])
+        error->all(FLERR, "fix press/quasistatic: the target stress along {} is given twice ('{}' after 'iso' or '{}'); "
+                          "give either 'iso P' or all of 'x Px y Py z Pz'", AXIS_NAME[k], key, AXIS_NAME[k]);
+      given[k] = true;
+    };
     if (key == "iso") {
       need(1);
       for (int k = 0; k < 3; k++) {
+        give(k);
         parse_setting(targets[k], arg[iarg + 1], "iso");
-        given[k] = true;
       }
       iarg += 2;
     } else if (key == "x" || key == "y" || key == "z") {
       need(1);
       const int k = key[0] - 'x';
+      give(k);
       parse_setting(targets[k], arg[iarg + 1], arg[iarg]);
-      given[k] = true;
       iarg += 2;
     } else if (key == "imax") {
       need(1);
@@ -93,13 +119,15 @@ FixPressQuasistatic::FixPressQuasistatic(LAMMPS *lmp, int narg, char **arg) :
     } else if (key == "tolerance") {
       iarg++;
       int read = 0;
-      while (iarg + 1 < narg) {
+      while (iarg < narg) {
         const std::string which = arg[iarg];
         double *slot = which == "force" ? &tolerances.force
             : which == "stress"         ? &tolerances.stress
             : which == "energy"         ? &tolerances.energy
                                         : nullptr;
         if (!slot) break;
+        if (iarg + 1 >= narg)
+          error->all(FLERR, "fix press/quasistatic: tolerance {} needs a value (a number > 0); {}", which, usage);
         *slot = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
         if (*slot <= 0.0)
           error->all(FLERR, "fix press/quasistatic: tolerance {} must be > 0, got {}", which, arg[iarg + 1]);
@@ -118,9 +146,7 @@ FixPressQuasistatic::FixPressQuasistatic(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR, "fix press/quasistatic: no target stress along {}: give 'iso P' or all of 'x Px y Py z Pz'",
                  AXIS_NAME[k]);
 
-  if (domain->triclinic) error->all(FLERR, "fix press/quasistatic needs an orthogonal box, not a triclinic one");
-  if (!domain->xperiodic || !domain->yperiodic || !domain->zperiodic)
-    error->all(FLERR, "fix press/quasistatic needs a box periodic in x, y and z (boundary p p p)");
+  check_box();
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "fix press/quasistatic needs finite-size spheres with radius, omega and torque "
                       "(atom_style sphere)");
@@ -159,6 +185,15 @@ int FixPressQuasistatic::setmask()
   return POST_INTEGRATE | END_OF_STEP;
 }
 
+void FixPressQuasistatic::check_box()
+{
+  if (domain->dimension != 3)
+    error->all(FLERR, "fix press/quasistatic needs a 3d simulation (dimension 3): it controls the three cell lengths");
+  if (domain->triclinic) error->all(FLERR, "fix press/quasistatic needs an orthogonal box, not a triclinic one");
+  if (!domain->xperiodic || !domain->yperiodic || !domain->zperiodic)
+    error->all(FLERR, "fix press/quasistatic needs a box periodic in x, y and z (boundary p p p)");
+}
+
 void FixPressQuasistatic::parse_setting(Setting &setting, const char *arg, const char *keyword)
 {
   if (utils::strmatch(arg, "^v_")) {
@@ -187,9 +222,9 @@ double FixPressQuasistatic::current(const Setting &setting, const char *keyword,
 {
   if (setting.variable.empty()) return setting.value;
   const double value = input->variable->compute_equal(setting.index);
-  if (positive && !(value > 0.0))
-    error->all(FLERR, "fix press/quasistatic: {} from variable '{}' is {}; it must be > 0", keyword,
-               setting.variable, value);
+  if (positive && !(value > 0.0 && std::isfinite(value)))
+    error->all(FLERR, "fix press/quasistatic: {} from variable '{}' is {} at step {}; it must be a finite number > 0",
+               keyword, setting.variable, value, update->ntimestep);
   return value;
 }
 
@@ -214,9 +249,7 @@ void FixPressQuasistatic::check_box_fixes()
 
 void FixPressQuasistatic::init()
 {
-  if (domain->triclinic) error->all(FLERR, "fix press/quasistatic needs an orthogonal box, not a triclinic one");
-  if (!domain->xperiodic || !domain->yperiodic || !domain->zperiodic)
-    error->all(FLERR, "fix press/quasistatic needs a box periodic in x, y and z (boundary p p p)");
+  check_box();
   if (!force->pair)
     error->all(FLERR, "fix press/quasistatic needs a pair style for the contacts (e.g. pair_style gran/hertz/mindlin)");
   check_box_fixes();
@@ -255,6 +288,7 @@ void FixPressQuasistatic::setup(int)
 
   publish_box_rate();    // a restarted run uses the rate of the step written
   measure();
+  check_time_step();
   // The set-up force evaluation uses full-step velocities where the step itself used half-step
   // ones, so its viscous forces differ: the cell keeps the stress of the end of that step when it
   // has one (a continued or restarted run), and stays on the trajectory of a continuous run.
@@ -335,6 +369,7 @@ void FixPressQuasistatic::measure()
 
   double translational_energy = 0.0, rotational_energy = 0.0;
   isopack::PackingMeasurement grains = measure_grains(translational_energy, rotational_energy);
+  check_finite();
   report = isopack::assess_equilibrium(grains, tolerances);
   const double energy_unit = mean_target() / force->nktv2p * std::pow(mean_diameter, 3);
   if (release_spin &&
@@ -357,6 +392,114 @@ void FixPressQuasistatic::measure()
                    update->ntimestep, coordination, mean_target());
 
   pressure->addstep(update->ntimestep + 1);
+}
+
+/* ----------------------------------------------------------------------
+   A non-finite force, position, velocity, stress or cell size is an error at the step it appears,
+   never a measurement: NaN compares false with every tolerance, and max() would read it as 0.
+   Every rank has the reduced counts, so every rank stops together.
+------------------------------------------------------------------------- */
+
+void FixPressQuasistatic::check_finite()
+{
+  if (nonfinite_grains > 0) {
+    // the first few IDs of every rank, to name them
+    const int nprocs = comm->nprocs;
+    std::vector<tagint> mine(NAMED_GRAINS, 0), all(NAMED_GRAINS * nprocs, 0);
+    std::copy(local_nonfinite.begin(), local_nonfinite.end(), mine.begin());
+    MPI_Allgather(mine.data(), NAMED_GRAINS, MPI_LMP_TAGINT, all.data(), NAMED_GRAINS, MPI_LMP_TAGINT, world);
+    std::vector<tagint> named;
+    for (const tagint tag : all)
+      if (tag > 0) named.push_back(tag);
+    std::sort(named.begin(), named.end());
+    if (named.size() > NAMED_GRAINS) named.resize(NAMED_GRAINS);
+    std::string kinds;
+    for (int q = 0; q < 5; q++)
+      if (nonfinite_kinds_all & (1 << q)) kinds += (kinds.empty() ? "" : ", ") + std::string(NONFINITE_NAME[q]);
+    error->all(FLERR, "fix press/quasistatic: non-finite {} at step {} on {} grain(s), IDs {}{}: the run blew up "
+                      "or started from a broken state (coincident grains, a NaN in the data or restart file, a time "
+                      "step too large for the contacts)",
+               kinds, update->ntimestep, nonfinite_grains, join_tags(named),
+               nonfinite_grains > static_cast<bigint>(named.size()) ? " ..." : "");
+  }
+  for (int k = 0; k < 3; k++)
+    if (!std::isfinite(stress[k]))
+      error->all(FLERR, "fix press/quasistatic: non-finite stress at step {}: sigma = {} {} {} (the grains' forces and "
+                        "velocities are finite: another pair style or fix contributes a non-finite virial)",
+                 update->ntimestep, stress[0], stress[1], stress[2]);
+  for (int k = 0; k < 3; k++)
+    if (!std::isfinite(domain->prd[k]) || !(domain->prd[k] > 0.0))
+      error->all(FLERR, "fix press/quasistatic: the cell length along {} is {} at step {}; it must be finite and > 0",
+                 AXIS_NAME[k], domain->prd[k], update->ntimestep);
+}
+
+/* ----------------------------------------------------------------------
+   At set-up, with gran/hertz/mindlin: the time step against the contacts. Two limits, both
+   errors (a run beyond them blows up, and would end in "Lost atoms"):
+   - the duration of a binary contact at the imposed pressure, 1.2 kappa^-1/2 tau (physics.md
+     section 2): dt at most half of it (the decks' dtfrac is in (0, 0.5]);
+   - the stiffest contact present: the explicit step of a damped oscillator of frequency
+     omega = sqrt(K_N/m*) is stable only for dt < 2 (sqrt(1 + zeta^2) - zeta) / omega.
+------------------------------------------------------------------------- */
+
+void FixPressQuasistatic::check_time_step()
+{
+  if (!hertz_mindlin) return;
+  const double dt = update->dt;
+  const double pressure_now = mean_target() / force->nktv2p;
+  const double mass = mean_mass / force->ftm2v;
+  const double plane_modulus =
+      hertz_mindlin->youngs_modulus(1) / (1.0 - hertz_mindlin->poisson_ratio(1) * hertz_mindlin->poisson_ratio(1));
+  const double contact_duration = 1.2 * std::sqrt(mass / (mean_diameter * pressure_now)) *
+      std::pow(pressure_now / plane_modulus, 1.0 / 3.0);
+  if (dt > 0.5 * contact_duration)
+    error->all(FLERR, "fix press/quasistatic: the time step {:.4g} is {:.3g} times the duration of a binary contact at "
+                      "the imposed pressure {:.4g} (1.2 kappa^-1/2 tau = {:.4g}, doc/study.md); it must be at most "
+                      "0.5 times it (the decks use dtfrac = 0.05)",
+               dt, dt / contact_duration, mean_target(), contact_duration);
+
+  // the stiffest contact: largest omega dt over its limit, and its grains
+  double worst = 0.0, worst_overlap = 0.0, worst_zeta = 0.0;
+  tagint worst_tags[2] = {0, 0};
+  double **x = atom->x;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *type = atom->type;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = list->firstneigh[i][jj] & NEIGHMASK;
+      const double delta[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+      const double distance = std::sqrt(delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2]);
+      const double radius_sum = radius[i] + radius[j];
+      if (distance >= radius_sum || !rmass) continue;
+      const isopack::ContactCoefficients &c = hertz_mindlin->coefficients(type[i], type[j]);
+      const double stiffness = isopack::hertz_stiffness(c.effective_modulus, radius[i] * radius[j] / radius_sum,
+                                                        radius_sum - distance);
+      const double reduced_mass = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
+      const double limit = 2.0 * (std::sqrt(1.0 + c.damping_ratio * c.damping_ratio) - c.damping_ratio) /
+          std::sqrt(stiffness / reduced_mass);
+      if (dt / limit > worst) {
+        worst = dt / limit;
+        worst_overlap = (radius_sum - distance) / radius_sum;
+        worst_zeta = c.damping_ratio;
+        worst_tags[0] = atom->tag[i];
+        worst_tags[1] = atom->tag[j];
+      }
+    }
+  }
+  struct {
+    double value;
+    int rank;
+  } mine = {worst, comm->me}, largest;
+  MPI_Allreduce(&mine, &largest, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+  if (largest.value <= 1.0) return;
+  double details[2] = {worst_overlap, worst_zeta};
+  MPI_Bcast(details, 2, MPI_DOUBLE, largest.rank, world);
+  MPI_Bcast(worst_tags, 2, MPI_LMP_TAGINT, largest.rank, world);
+  error->all(FLERR, "fix press/quasistatic: the time step {:.4g} is {:.3g} times the stability limit of the stiffest "
+                    "contact at set-up (grains {} and {}, overlap {:.3g} of their mean diameter, zeta {}): the run would "
+                    "blow up; lower the time step (dtfrac), the damping zeta, or the overlaps of the start state",
+             dt, largest.value, worst_tags[0], worst_tags[1], details[0], details[1]);
 }
 
 // eq. (5): contact virial from LAMMPS's pressure compute plus the kinetic term of the stored
@@ -440,17 +583,25 @@ void FixPressQuasistatic::measure_solid_fraction()
 isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &translational_energy,
                                                                 double &rotational_energy)
 {
-  double **f = atom->f, **torque = atom->torque, **v = atom->v, **omega = atom->omega;
+  double **f = atom->f, **torque = atom->torque, **v = atom->v, **omega = atom->omega, **x = atom->x;
   double local_max[2] = {0.0, 0.0};
-  // translational, rotational, momentum (3), mass
-  double local_sums[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  // translational, rotational, momentum (3), mass, grains with a non-finite value
+  double local_sums[7] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  int local_kinds = 0;
+  local_nonfinite.clear();
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
     const double mass = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
     const double inertia = SPHERE_INERTIA * mass * atom->radius[i] * atom->radius[i];
     for (int k = 0; k < 3; k++) {
-      local_max[0] = std::max(local_max[0], std::fabs(f[i][k]));
-      local_max[1] = std::max(local_max[1], std::fabs(torque[i][k]));
+      local_max[0] = isopack::max_or_nan(local_max[0], std::fabs(f[i][k]));
+      local_max[1] = isopack::max_or_nan(local_max[1], std::fabs(torque[i][k]));
+    }
+    const int kinds = nonfinite_kinds(x[i], v[i], omega[i], f[i], torque[i]);
+    if (kinds) {
+      local_kinds |= kinds;
+      local_sums[6] += 1.0;
+      if (local_nonfinite.size() < NAMED_GRAINS) local_nonfinite.push_back(atom->tag[i]);
     }
     const double translational = 0.5 * mass * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
     const double rotational =
@@ -460,9 +611,12 @@ isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &translat
     for (int k = 0; k < 3; k++) local_sums[2 + k] += mass * v[i][k];
     local_sums[5] += mass;
   }
-  double global_max[2], sums[6];
+  double global_max[2], sums[7];
   MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
-  MPI_Allreduce(local_sums, sums, 6, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(local_sums, sums, 7, MPI_DOUBLE, MPI_SUM, world);
+  nonfinite_grains = static_cast<bigint>(sums[6]);
+  nonfinite_kinds_all = 0;
+  if (nonfinite_grains > 0) MPI_Allreduce(&local_kinds, &nonfinite_kinds_all, 1, MPI_INT, MPI_BOR, world);
   const double mvv2e = force->mvv2e;
   // A uniform translation of the periodic packing is no departure from equilibrium, and it never
   // decays (momentum is conserved): the energy is that of the motion relative to the centre of mass.
@@ -591,4 +745,8 @@ void FixPressQuasistatic::restart(char *buf)
     control_stiffness[k] = state[12 + k];
   }
   control_step = static_cast<bigint>(state[15]);
+  for (int k = 0; k < RESTART_SIZE; k++)
+    if (!std::isfinite(state[k]))
+      error->all(FLERR, "fix press/quasistatic: the restart file holds a non-finite cell state (entry {} is {})", k,
+                 state[k]);
 }

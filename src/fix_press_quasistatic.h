@@ -80,7 +80,15 @@ class FixPressQuasistatic : public Fix {
   isopack::NetworkWatch network;
   bigint spin_releases;
   bigint network_losses;
+  // grains with a non-finite position, velocity, spin, force or torque at the last measurement
+  static constexpr size_t NAMED_GRAINS = 5;
+  std::vector<tagint> local_nonfinite;    // the first few IDs on this rank
+  bigint nonfinite_grains = 0;            // all ranks
+  int nonfinite_kinds_all = 0;            // bits: position, velocity, spin, force, torque
 
+  void check_box();
+  void check_finite();
+  void check_time_step();
   void parse_setting(Setting &setting, const char *arg, const char *keyword);
   void bind_variable(Setting &setting, const char *keyword);
   double current(const Setting &setting, const char *keyword, bool positive);

@@ -78,7 +78,12 @@ PairGranHertzMindlin::PairGranHertzMindlin(LAMMPS *lmp) :
   nondefault_history_transfer = 1;
   nextra = 1;    // pvector[0]: dissipated energy, for compute pair
   pvector = new double[nextra]();
-  // Placeholder, replaced by FixNeighHistory in init_style(), so that the history fix keeps the
+  // One instance only: its contact history lives in the fix of a fixed ID (pair_style hybrid with
+  // it twice would make the second replace the first's placeholder, then fail in init_style()).
+  if (modify->get_fix_by_id(HISTORY_DUMMY_ID) || modify->get_fix_by_id(HISTORY_FIX_ID))
+    error->all(FLERR, "Pair style gran/hertz/mindlin can be used only once (e.g. once in pair_style hybrid): its "
+                      "contact history is kept by one fix; give per-type coefficients with pair_coeff I J instead");
+  // Placeholder, replaced by the history fix in init_style(), so that the history fix keeps the
   // position of the pair_style command in the fix list.
   modify->add_fix(std::string(HISTORY_DUMMY_ID) + " all DUMMY");
 }
@@ -126,6 +131,11 @@ void PairGranHertzMindlin::settings(int narg, char **arg)
 {
   const char *expected = "expected: pair_style gran/hertz/mindlin [coulomb elastic|total] "
                          "[rescale yes|no] [affine yes|no] [dissipation yes|no] [near yes|no]";
+  // LAMMPS calls settings() again on this instance when the same pair_style is given again: a
+  // keyword left out takes its default, not the value of the previous command
+  options = isopack::LawOptions();
+  affine_flag = 1;
+  near_pairs.enabled = true;
   for (int iarg = 0; iarg < narg; iarg += 2) {
     const std::string keyword = arg[iarg];
     if (keyword != "coulomb" && keyword != "rescale" && keyword != "affine" && keyword != "dissipation" &&
@@ -162,18 +172,8 @@ void PairGranHertzMindlin::coeff(int narg, char **arg)
   const double poisson = utils::numeric(FLERR, arg[3], false, lmp);
   const double mu = utils::numeric(FLERR, arg[4], false, lmp);
   const double zeta = utils::numeric(FLERR, arg[5], false, lmp);
-  if (youngs <= 0.0)
-    error->all(FLERR, "Pair_coeff gran/hertz/mindlin: Young's modulus E = {} must be > 0 ({})", youngs,
-               COEFF_USAGE);
-  if (poisson <= -1.0 || poisson > 0.5)
-    error->all(FLERR, "Pair_coeff gran/hertz/mindlin: Poisson ratio nu = {} must lie in (-1, 0.5] ({})",
-               poisson, COEFF_USAGE);
-  if (mu < 0.0)
-    error->all(FLERR, "Pair_coeff gran/hertz/mindlin: friction coefficient mu = {} must be >= 0 ({})", mu,
-               COEFF_USAGE);
-  if (zeta < 0.0)
-    error->all(FLERR, "Pair_coeff gran/hertz/mindlin: damping ratio zeta = {} must be >= 0 ({})", zeta,
-               COEFF_USAGE);
+  const std::string problem = coefficient_problem(youngs, poisson, mu, zeta);
+  if (!problem.empty()) error->all(FLERR, "Pair_coeff gran/hertz/mindlin: {} ({})", problem, COEFF_USAGE);
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
@@ -187,6 +187,18 @@ void PairGranHertzMindlin::coeff(int narg, char **arg)
     }
   }
   if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients: no type pair matches");
+}
+
+// What is wrong with a set of coefficients ("" if nothing): pair_coeff and restart files alike, and
+// NaN or infinity is never in range.
+std::string PairGranHertzMindlin::coefficient_problem(double youngs, double poisson, double mu, double zeta)
+{
+  if (!(youngs > 0.0 && std::isfinite(youngs))) return fmt::format("Young's modulus E = {} must be > 0", youngs);
+  if (!(poisson > -1.0 && poisson <= 0.5))
+    return fmt::format("Poisson ratio nu = {} must lie in (-1, 0.5]", poisson);
+  if (!(mu >= 0.0 && std::isfinite(mu))) return fmt::format("friction coefficient mu = {} must be >= 0", mu);
+  if (!(zeta >= 0.0 && std::isfinite(zeta))) return fmt::format("damping ratio zeta = {} must be >= 0", zeta);
+  return "";
 }
 
 /* ---------------------------------------------------------------------- */
@@ -217,13 +229,10 @@ void PairGranHertzMindlin::init_style()
   MPI_Allreduce(&local_max[1], &maxrad[1], ntypes, MPI_DOUBLE, MPI_MAX, world);
 }
 
+// (LAMMPS's Pair::init() has checked that every I I entry is set: "All pair coeffs are not set")
 void PairGranHertzMindlin::mix_coefficients(int i, int j)
 {
   if (setflag[i][j]) return;
-  if (!setflag[i][i] || !setflag[j][j])
-    error->all(FLERR, "Pair gran/hertz/mindlin coefficients for types {} {} are not set: give "
-                      "pair_coeff {} {} ... or both pair_coeff {} {} and pair_coeff {} {}",
-               i, j, i, j, i, i, j, j);
   mu_pair[i][j] = std::sqrt(mu_pair[i][i] * mu_pair[j][j]);
   zeta_pair[i][j] = std::sqrt(zeta_pair[i][i] * zeta_pair[j][j]);
 }
@@ -326,8 +335,10 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
 
   // The batch kernel knows neither contact records nor the dissipation tally, and it always
   // advances the history: the set-up evaluation and those runs keep the scalar law.
+  coincident[0] = coincident[1] = 0;
   if (advance && !recording && !options.track_dissipation) compute_batched(eflag, gradient, affine);
   else compute_scalar(eflag, gradient, affine, advance);
+  check_coincident();
 
   pvector[0] = local_dissipation;
   if (vflag_fdotr) virial_fdotr_compute();
@@ -435,6 +446,10 @@ inline void PairGranHertzMindlin::for_each_touching_pair(Touching &&touching)
         touch = 0;
         for (int m = 0; m < HISTORY_SIZE; m++) history_values[m] = 0.0;
       }
+      continue;
+    }
+    if (rsq == 0.0) {    // no normal: the law would divide by zero (compute() stops the run)
+      note_coincident(i, j);
       continue;
     }
     touch = 1;
@@ -631,6 +646,30 @@ void PairGranHertzMindlin::compute_scalar(int eflag, const double *gradient, boo
   });
 }
 
+void PairGranHertzMindlin::note_coincident(int i, int j)
+{
+  if (coincident[0]) return;
+  coincident[0] = atom->tag[i];
+  coincident[1] = atom->tag[j];
+}
+
+// Two grains at the same position. At set-up (where a data file, create_atoms or a restart brings
+// them) every rank decides together; during a run (only after a blow-up) the rank that sees them
+// stops alone, without a collective call at every step.
+void PairGranHertzMindlin::check_coincident()
+{
+  const char *message = "Pair gran/hertz/mindlin: grains {} and {} are at the same position at step {} (distance 0: "
+                        "no contact normal); remove one of them (a duplicated grain in the data file or create_atoms?)";
+  if (update->setupflag) {
+    std::vector<tagint> all(2 * comm->nprocs);
+    MPI_Allgather(coincident, 2, MPI_LMP_TAGINT, all.data(), 2, MPI_LMP_TAGINT, world);
+    for (int r = 0; r < comm->nprocs; r++)
+      if (all[2 * r]) error->all(FLERR, message, all[2 * r], all[2 * r + 1], update->ntimestep);
+  } else if (coincident[0]) {
+    error->one(FLERR, message, coincident[0], coincident[1], update->ntimestep);
+  }
+}
+
 void PairGranHertzMindlin::record_contact(int i, int j, const tagint *tag, bool counted,
                                           const ContactState &state, const isopack::ContactForce &contact,
                                           double energy)
@@ -693,6 +732,10 @@ void PairGranHertzMindlin::read_restart(FILE *fp)
       double values[4];
       if (me == 0) utils::sfread(FLERR, values, sizeof(double), 4, fp, nullptr, error);
       MPI_Bcast(values, 4, MPI_DOUBLE, 0, world);
+      const std::string problem = coefficient_problem(values[0], values[1], values[2], values[3]);
+      if (!problem.empty())
+        error->all(FLERR, "Pair gran/hertz/mindlin: the restart file holds bad coefficients for types {} {}: {}", i, j,
+                   problem);
       youngs_pair[i][j] = values[0];
       poisson_pair[i][j] = values[1];
       mu_pair[i][j] = values[2];

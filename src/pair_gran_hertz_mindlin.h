@@ -117,6 +117,11 @@ class PairGranHertzMindlin : public Pair {
     int evaluations = 0;                 // force evaluations since made
   } near_pairs;
 
+  tagint coincident[2] = {0, 0};    // the first pair of grains at distance 0 in this evaluation (tags)
+
+  static std::string coefficient_problem(double youngs, double poisson, double mu, double zeta);
+  void note_coincident(int i, int j);
+  void check_coincident();
   bool contact_records_wanted() const;
   void allocate();
   void compute_batched(int eflag, const double *gradient, bool affine);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
 #include <sstream>
@@ -649,8 +650,90 @@ TEST(PressQuasistatic, BadInputIsAClearError)
   const std::string no_pair = header() + box + "timestep 1e-7\nfix nve all nve/sphere\n";
   EXPECT_NE(message(no_pair + fix + "iso 1e4\n", "run 1").find("needs a pair style"), std::string::npos);
   EXPECT_NE(message(ok + "variable P equal -1\n" + fix + "iso v_P\n", "run 1")
-                .find("from variable 'P' is -1; it must be > 0"),
+                .find("from variable 'P' is -1 at step 0; it must be a finite number > 0"),
             std::string::npos);
+  // a value missing at the end, a target given twice, a 2d box
+  EXPECT_NE(message(ok, fix + "iso 1e4 tolerance force 1e-4 stress").find("tolerance stress needs a value"),
+            std::string::npos);
+  EXPECT_NE(message(ok, fix + "iso 1e4 x 2e4").find("target stress along x is given twice"), std::string::npos);
+  EXPECT_NE(message(ok, fix + "x 1e4 y 1e4 z 1e4 y 2e4").find("along y is given twice"), std::string::npos);
+  const std::string flat = "units si\ndimension 2\natom_style sphere\nboundary p p p\ncomm_modify vel yes\n"
+                           "region box block 0 3e-3 0 3e-3 -5e-4 5e-4\ncreate_box 1 box\n";
+  EXPECT_NE(message(flat, fix + "iso 1e4").find("needs a 3d simulation"), std::string::npos);
   EXPECT_NE(message(ok + fix + "iso v_nothing\n", "run 1").find("variable 'nothing' given for x does not exist"),
             std::string::npos);
+}
+
+// ---------------------------------------------------------------- broken states and time steps
+
+namespace {
+
+// 27 glass beads of a simple cubic crystal squeezed by 1e-4 of a diameter, IDs by position (atom map).
+void squeezed_crystal(LammpsSession &s, double dt, double zeta = 0.7)
+{
+  s.commands(header() + "atom_modify map array\nlattice custom " + num(0.9999 * DIAMETER) +
+             " a1 1 0 0 a2 0 1 0 a3 0 0 1 basis 0 0 0\nregion box block 0 3 0 3 0 3\ncreate_box 1 box\n"
+             "create_atoms 1 box\nset type 1 diameter " + num(DIAMETER) + "\nset type 1 density " + num(DENSITY) +
+             "\n" + material(0.3, zeta) + grains(dt) + "fix cell all press/quasistatic iso 1e4\n");
+}
+
+// Sets a component of a per-atom vector of the atom with this ID, on the rank that owns it.
+void poison(LammpsSession &s, double **array, long id, double value)
+{
+  const int i = s.lmp->atom->map(id);
+  if (i >= 0 && i < s.lmp->atom->nlocal) array[i][0] = value;
+}
+
+}    // namespace
+
+// A NaN velocity makes the forces of its contacts NaN at the next force evaluation: the fix used to
+// read the NaN forces as 0 (std::max) and report equilibrium (f_cell = 1) with sigma = NaN.
+TEST(PressQuasistatic, NonFiniteStateStopsTheRunNamingStepAndGrains)
+{
+  const double dt = 0.05 * contact_time(1e4);
+  {
+    LammpsSession s;
+    squeezed_crystal(s, dt);
+    s.command("velocity all set 0 0 0");
+    poison(s, s.lmp->atom->v, 14, std::nan(""));
+    const std::string message = s.error_of("run 10");
+    EXPECT_NE(message.find("non-finite velocity"), std::string::npos) << message;
+    EXPECT_NE(message.find("at step 0"), std::string::npos) << message;
+    EXPECT_NE(message.find(" 14"), std::string::npos) << message;    // the grain is named
+  }
+  LammpsSession s;
+  squeezed_crystal(s, dt);
+  s.command("run 20");
+  poison(s, s.lmp->atom->v, 5, std::numeric_limits<double>::infinity());
+  const std::string message = s.error_of("run 10");
+  EXPECT_NE(message.find("non-finite velocity"), std::string::npos) << message;
+  EXPECT_NE(message.find("at step 20"), std::string::npos) << message;
+}
+
+// dt against the contacts at set-up: the contact duration at the imposed pressure, and the stability
+// of the explicit step on the stiffest contact present (a large overlap, a large zeta). Each of
+// these ran and blew up ("Lost atoms") before.
+TEST(PressQuasistatic, TimeStepBeyondTheContactsIsAnErrorAtSetUp)
+{
+  const double contact = contact_time(1e4);
+  auto message = [&](double dt, double overlap, double zeta) {
+    LammpsSession s;
+    s.commands(header() + "region box block 0 4e-3 0 4e-3 0 4e-3\ncreate_box 1 box\n"
+               "create_atoms 1 single 1e-3 2e-3 2e-3 units box\ncreate_atoms 1 single " +
+               num(2e-3 - overlap * DIAMETER) + " 2e-3 2e-3 units box\nset type 1 diameter " + num(DIAMETER) +
+               "\nset type 1 density " + num(DENSITY) + "\n" + material(0.3, zeta) + grains(dt) +
+               "fix cell all press/quasistatic iso 1e4\n");
+    return s.error_of("run 10");
+  };
+  EXPECT_EQ(message(0.05 * contact, 1e-3, 0.7), "");
+  EXPECT_EQ(message(0.05 * contact, 0.3, 0.7), "") << "30 % overlap is still stable at dtfrac 0.05";
+  const std::string slow = message(0.6 * contact, 1e-3, 0.7);
+  EXPECT_NE(slow.find("0.6 times the duration of a binary contact at the imposed pressure"), std::string::npos)
+      << slow;
+  const std::string overlap = message(0.45 * contact, 0.3, 0.7);
+  EXPECT_NE(overlap.find("stability limit of the stiffest contact at set-up (grains 1 and 2, overlap 0.3"),
+            std::string::npos)
+      << overlap;
+  const std::string damped = message(0.05 * contact, 1e-3, 50.0);
+  EXPECT_NE(damped.find("zeta 50"), std::string::npos) << damped;
 }

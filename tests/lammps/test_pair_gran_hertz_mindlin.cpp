@@ -4,11 +4,14 @@
 #include "packing_data.h"
 
 #include "contact_law.h"
+#include "pair_gran_hertz_mindlin.h"
 #include "force.h"
 #include "pair.h"
 #include "neighbor.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <gtest/gtest.h>
 
@@ -399,8 +402,107 @@ TEST_F(PairGranHertzMindlin, BadInputIsRefusedWithMessage)
             std::string::npos);
   EXPECT_NE(session.error_of("pair_style gran/hertz/mindlin spin yes").find("Unknown pair_style gran/hertz/mindlin keyword 'spin'"),
             std::string::npos);
+  EXPECT_NE(session.error_of("pair_style hybrid gran/hertz/mindlin gran/hertz/mindlin").find("can be used only once"),
+            std::string::npos);
   session.commands("pair_style gran/hertz/mindlin\npair_coeff * * 70e9 0.3 0.3 0.5\ncomm_modify vel no\n");
   EXPECT_NE(session.error_of("run 0").find("comm_modify vel yes"), std::string::npos);
+}
+
+// Two grains at the same position have no contact normal: the law divided by their distance and
+// every force became NaN, without an error.
+TEST(PairGranHertzMindlinTwoBeads, CoincidentGrainsAreAnError)
+{
+  LammpsSession session;
+  two_bead_box(session, 0.004, "0.001 0.001 0.001", "0.003 0.003 0.003");
+  session.commands("create_atoms 1 single 0.001 0.001 0.001\nset type 1 diameter 1e-3\nset type 1 density 2500\n" +
+                   pair_commands(0.3, 0.5) + "timestep 1e-7\nfix move all nve/sphere\n");
+  const std::string message = session.error_of("run 10");
+  EXPECT_NE(message.find("grains 1 and 3 are at the same position at step 0"), std::string::npos) << message;
+}
+
+// LAMMPS calls settings() again on the same instance when the pair style is given again: keywords
+// left out must take their defaults, not those of the previous pair_style command.
+TEST_F(PairGranHertzMindlin, ReissuedPairStyleStartsFromTheDefaults)
+{
+  auto forces = [&](const std::string &styles) {
+    LammpsSession session;
+    session.commands(packing_setup(data) + styles + GLASS_COEFF + "0.3 0.5\n" +
+                     "change_box all x scale 1.0002 y scale 1.0002 z scale 1.0002 remap\n"
+                     "fix integrate all nve/sphere\nrun 300\n");
+    const auto &options =
+        static_cast<LAMMPS_NS::PairGranHertzMindlin *>(session.lmp->force->pair)->law_options();
+    EXPECT_TRUE(options.rescale && !options.track_dissipation && !options.coulomb_total) << styles;
+    return session.gather_vec3("f");
+  };
+  const auto fresh = forces("pair_style gran/hertz/mindlin\n");
+  const auto reissued = forces("pair_style gran/hertz/mindlin rescale no dissipation yes coulomb total affine no\n"
+                               "pair_style gran/hertz/mindlin\n");
+  EXPECT_LT(relative_difference(fresh, reissued), 1e-13);
+}
+
+// LAMMPS's trap (lammps-notes.md, upstream #3022): a plain write_restart right after a run re-inits
+// and moves the atoms, then copies the history again from the neighbour list. Not seen here with
+// this LAMMPS (also at 2 ranks, with grains crossing boundaries and ranks): the history survives,
+// in memory and in the file. Kept as a check that it stays so; the decks use the safe form anyway.
+TEST_F(PairGranHertzMindlin, PlainWriteRestartAfterARunKeepsTheHistory)
+{
+  const std::string restart = temp_path("plain.restart");
+  // a drift of the whole packing (no change of its contacts): grains cross the periodic boundaries,
+  // so that write_restart's re-init wraps them and makes the ghosts again in another order
+  const std::string start = packing_setup(data) + pair_commands(0.3, 0.0) +
+      "velocity all set 5 3 1 sum yes\nfix integrate all nve/sphere\nrun 230\n";
+  std::map<long, Vec3> continuous, written, restarted;
+  {
+    LammpsSession session;
+    session.commands(start + "run 200\n");
+    continuous = session.gather_vec3("f");
+  }
+  {
+    LammpsSession session;
+    session.commands(start + "write_restart " + restart + "\nrun 200\n");
+    written = session.gather_vec3("f");
+  }
+  {
+    LammpsSession session;
+    session.commands("read_restart " + restart + "\nneighbor 1e-5 bin\nneigh_modify delay 0 every 1 check yes\n"
+                     "comm_modify vel yes\nfix integrate all nve/sphere\nrun 200\n");
+    restarted = session.gather_vec3("f");
+  }
+  EXPECT_LT(relative_difference(continuous, written), 1e-10) << "in memory";
+  EXPECT_LT(relative_difference(continuous, restarted), 1e-10) << "in the file";
+}
+
+// Coefficients read from a restart file are checked as pair_coeff's are: a NaN nu passed before.
+TEST_F(PairGranHertzMindlin, RestartWithBadCoefficientsIsRefused)
+{
+  const std::string restart = temp_path("nan-nu.restart");
+  const double nu = 0.2345678912345;    // a value found only once in the file
+  {
+    LammpsSession session;
+    session.commands(packing_setup(data) + "pair_style gran/hertz/mindlin\npair_coeff * * 70e9 " + number(nu) +
+                     " 0.3 0.5\nrun 0 post no\nwrite_restart " + restart + " noinit\n");
+  }
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank == 0) {
+    std::FILE *file = std::fopen(restart.c_str(), "r+b");
+    ASSERT_NE(file, nullptr);
+    std::vector<char> bytes;
+    for (int c; (c = std::fgetc(file)) != EOF;) bytes.push_back(static_cast<char>(c));
+    const char *pattern = reinterpret_cast<const char *>(&nu);
+    const auto found = std::search(bytes.begin(), bytes.end(), pattern, pattern + sizeof(double));
+    ASSERT_NE(found, bytes.end());
+    const double nan = std::nan("");
+    std::fseek(file, static_cast<long>(found - bytes.begin()), SEEK_SET);
+    std::fwrite(&nan, sizeof(double), 1, file);
+    std::fclose(file);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  LammpsSession session;
+  const std::string message = session.error_of("read_restart " + restart);
+  EXPECT_NE(message.find("restart file holds bad coefficients for types 1 1: Poisson ratio nu = nan"),
+            std::string::npos)
+      << message;
 }
 
 TEST(PairGranHertzMindlinStyle, RequiresSphereAtomsAnd3d)

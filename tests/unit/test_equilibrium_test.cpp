@@ -2,6 +2,7 @@
 // with the paper's units P a^2 and P a^3, and the rattler-spin release rule.
 #include "equilibrium_test.h"
 
+#include <cmath>
 #include <gtest/gtest.h>
 
 using namespace isopack;
@@ -62,6 +63,21 @@ TEST(EquilibriumTest, EachCriterionAloneKeepsTheStateOutOfEquilibrium)
   EXPECT_FALSE(e.energy_ok);
   EXPECT_TRUE(e.force_ok && e.moment_ok && e.stress_ok);
   for (const auto &r : {f, m, s, e}) EXPECT_FALSE(r.equilibrium());
+}
+
+TEST(EquilibriumTest, NanIsNeverEquilibrium)
+{
+  const double nan = std::nan("");
+  auto stress = at_rest();
+  stress.stress[0] = nan;    // std::max(0, NaN) is 0: a NaN stress passed for a stress error of 0
+  auto force = at_rest();
+  force.max_force = nan;
+  auto energy = at_rest();
+  energy.kinetic_energy_per_grain = nan;
+  for (const auto &m : {stress, force, energy}) EXPECT_FALSE(assess_equilibrium(m, EquilibriumTolerances{}).equilibrium());
+  EXPECT_TRUE(std::isnan(assess_equilibrium(stress, EquilibriumTolerances{}).stress_error));
+  EXPECT_TRUE(std::isnan(max_or_nan(0.0, nan)) && std::isnan(max_or_nan(nan, 0.0)));
+  EXPECT_EQ(max_or_nan(1.0, 2.0), 2.0);
 }
 
 TEST(EquilibriumTest, MomentLimitScalesWithDiameter)
