@@ -21,7 +21,7 @@ def parse(argv):
     parser.add_argument("--pmax", type=float, default=1e8, help="top of the cycle, Pa (default 1e8)")
     parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="samples run at once")
     parser.add_argument("--quiet", action="store_true", help="report states only, not every progress line")
-    return parser.parse_args(argv)
+    return runner.parse_driver_arguments(parser, argv)
 
 
 def demo_jobs(series, n, pmax):
@@ -34,15 +34,21 @@ def demo_jobs(series, n, pmax):
 
 
 def main(argv=None):
-    args = parse(sys.argv[1:] if argv is None else argv)
+    argv = sys.argv[1:] if argv is None else argv
+    args = parse(argv)
     jobs = demo_jobs(args.series, args.n, args.pmax)
+    common = {"thermo_every": 20000}
+    # a run directory that holds another run (other beads, series parameters, code) stops here
+    if runner.refused("demo", args.out, jobs, common, args.allow_changed_code, "./isopack demo"):
+        return 2
     print(f"demo: series {' '.join(args.series)}, {args.n} beads, 1 sample each, cycle to {args.pmax:.3g} Pa and "
           f"back, {args.jobs} at once, into {args.out}")
     print("demo: each line gives the state being reached and how far it is from equilibrium (tolerances: "
           "stress 1e-4, force 1e-4, energy 1e-7); it resumes where it stopped if run again")
     os.makedirs(args.out, exist_ok=True)
     progress = runner.Progress(quiet_thermo=args.quiet)
-    failures = runner.run_jobs(jobs, args.out, args.jobs, progress, common={"thermo_every": 20000})
+    failures = runner.run_jobs(jobs, args.out, args.jobs, progress, common=common,
+                               command=runner.command_line("demo", argv), allow_changed_code=args.allow_changed_code)
     return runner.finish("demo", args.out, failures, analyse=True)
 
 

@@ -19,6 +19,8 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
+from . import deckvars, runrecord
+
 SUMMARY_COLUMNS = ("series sample leg P kappa phi z zstar x0 Z2 M1 M2 wtilde meanN steps wall_s equilibrated "
                    "state Z53 Z53t sliding P_eq7 E nu mu diameter density broken_steps").split()
 
@@ -66,7 +68,7 @@ def snapshot_decks(run_dir):
     target = os.path.join(run_dir, "logs", "decks-" + time.strftime("%Y%m%d-%H%M%S"))
     os.makedirs(target, exist_ok=True)
     for name in os.listdir(deck_dir()):
-        if name.endswith(".lmp"):
+        if name.endswith((".lmp", ".tsv")):    # the decks and the table of their variables
             shutil.copy2(os.path.join(deck_dir(), name), target)
     return target
 
@@ -134,14 +136,17 @@ def run_deck(deck, variables, log_path, job_name, progress, ranks=1, decks=None)
     """Runs one deck to its end; raises RunError with LAMMPS's ERROR line if it fails."""
     command = deck_command(deck, variables, log_path, ranks, decks)
     errors = []
+    last = []    # the last lines of the output: what a launcher (mpirun, srun) said when it failed
     with subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1) as proc:
         for line in proc.stdout:
             if line.startswith("ERROR"):
                 errors.append(line.strip())
+            last = (last + [line.rstrip()])[-5:]
             progress.line(job_name, line)
         proc.wait()
     if proc.returncode != 0:
-        message = errors[-1] if errors else f"exit status {proc.returncode}"
+        message = errors[-1] if errors else f"exit status {proc.returncode}" + \
+            ("; its last output: " + " | ".join(line for line in last if line) if any(last) else "")
         raise RunError(f"{job_name}: {deck} failed: {message} (log: {log_path}; command: {shlex.join(command)})")
 
 
@@ -251,6 +256,7 @@ def run_job(job, run_dir, progress, ranks=1, common=None, decks=None):
     variables = {"dir": run_dir, "sample": job.sample, "summary": os.path.join(run_dir, "summary.tsv")}
     variables.update(common or {})
     variables.update(job.extra)
+    table = deckvars.load(deckvars.table_path(decks))
     attempt = time.strftime("%Y%m%d-%H%M%S")
     if job.source is None:
         assemble = dict(variables, protocol=job.protocol, series=job.series, n=job.n, seed=job.seed)
@@ -258,8 +264,8 @@ def run_job(job, run_dir, progress, ranks=1, common=None, decks=None):
             dense = os.path.join(states, job.assembled_stem("A") + ".restart")
             if os.path.exists(os.path.join(states, job.assembled_stem("A") + ".row")):
                 assemble["dense"] = dense
-        run_deck("assemble.lmp", assemble, os.path.join(logs, f"{job.name}-assemble-{attempt}.log"), job.name,
-                 progress, ranks, decks)
+        run_deck("assemble.lmp", deckvars.for_deck(assemble, "assemble.lmp", table),
+                 os.path.join(logs, f"{job.name}-assemble-{attempt}.log"), job.name, progress, ranks, decks)
         start = job.assembled_stem()
     else:
         start = job.assembled_stem(job.source)
@@ -267,7 +273,8 @@ def run_job(job, run_dir, progress, ranks=1, common=None, decks=None):
         return
     cycle = dict(variables, series=job.series, start=os.path.join(states, start + ".restart"),
                  P0=f"{float(variables.get('P0', job.pressure)):.10g}", Pmax=f"{job.pmax:.10g}", mu=job.mu)
-    run_deck("cycle.lmp", cycle, os.path.join(logs, f"{job.name}-cycle-{attempt}.log"), job.name, progress, ranks, decks)
+    run_deck("cycle.lmp", deckvars.for_deck(cycle, "cycle.lmp", table),
+             os.path.join(logs, f"{job.name}-cycle-{attempt}.log"), job.name, progress, ranks, decks)
 
 
 def dependencies(job, jobs):
@@ -282,8 +289,96 @@ def dependencies(job, jobs):
     return [name for name in names if name in known]
 
 
-def run_jobs(jobs, run_dir, workers, progress, ranks=1, common=None):
-    """Runs the jobs, `workers` at a time, each after those it depends on; returns the failures."""
+# Variables the runner gives the decks itself, from each job: never from a driver's --var.
+JOB_VARIABLES = {"dir": "the run directory", "summary": "the run directory", "sample": "the job",
+                 "deckdir": "the run's copy of the decks", "protocol": "the series", "series": "the series",
+                 "n": "--n", "seed": "the sample", "start": "the series", "Pmax": "--pmax", "mu": "the series"}
+
+
+def job_problems(jobs, common=None):
+    """What is wrong with what the jobs ask, before anything runs: beads, the top of the cycle, and
+    deck variables that the jobs' decks do not know or whose values are not of their form
+    (deckvars: the table the decks check themselves). A list of messages."""
+    table = deckvars.load()
+    problems = []
+
+    def add(message):
+        if message not in problems:
+            problems.append(message)
+
+    checked = set()
+    for job in jobs:
+        given = dict(common or {}, **job.extra)
+        for name in given:
+            if name in JOB_VARIABLES:
+                add(f"--var {name}: set by the runner from {JOB_VARIABLES[name]}, not as a deck variable")
+        if job.n < 2:
+            add(f"n = {job.n}: a packing needs at least 2 beads (--n)")
+        if job.cycle and not (math.isfinite(job.pmax) and job.pmax >= job.pressure):
+            add(f"{job.series}: the top of the cycle {job.pmax:g} Pa must be at least the pressure of its start "
+                f"state, {job.pressure:g} Pa (--pmax)")
+        decks = runrecord.job_decks(job)
+        variables = {k: v for k, v in given.items() if k not in JOB_VARIABLES}
+        key = (tuple(decks), tuple(sorted((k, str(v)) for k, v in variables.items())))
+        if decks and key not in checked:
+            checked.add(key)
+            for message in deckvars.problems(variables, decks, table):
+                add(message)
+    return problems
+
+
+def parse_driver_arguments(parser, argv):
+    """The drivers' last arguments, then their arguments parsed and their counts and pressure
+    checked (argparse exits with status 2 on the first wrong one)."""
+    parser.add_argument("--allow-changed-code", action="store_true",
+                        help="continue a run directory although the decks or the plugin's sources changed since it "
+                             "was recorded (doc/study.md, \"Resuming\")")
+    args = parser.parse_args(argv)
+    check_counts(parser, args)
+    return args
+
+
+def check_counts(parser, args):
+    """The drivers' counts and pressure (argparse exits with status 2 on the first wrong one)."""
+    for name, least in (("n", 2), ("samples", 1), ("jobs", 1), ("ranks", 1)):
+        value = getattr(args, name, None)
+        if value is not None and value < least:
+            parser.error(f"--{name} must be an integer >= {least}, got {value}")
+    pmax = getattr(args, "pmax", None)
+    if pmax is not None and not (math.isfinite(pmax) and pmax > 0):
+        parser.error(f"--pmax must be a pressure > 0 in Pa, got {pmax}")
+
+
+def command_line(driver, argv):
+    """The driver's command as a user types it, for the run's record."""
+    return shlex.join(["./isopack", driver] + list(argv))
+
+
+def refused(label, run_dir, jobs, common=None, allow_changed_code=False, driver="the driver"):
+    """The drivers' checks before anything is written: the jobs' parameters, then whether run_dir
+    holds another run. Prints what is wrong and returns True if the command must stop."""
+    problems = job_problems(jobs, common)
+    for message in problems:
+        print(f"{label}: {message}", file=sys.stderr)
+    if problems:
+        return True
+    differences = runrecord.check(run_dir, jobs, common, allow_changed_code)
+    if differences:
+        print(f"{label}: " + runrecord.refusal(run_dir, differences, driver), file=sys.stderr)
+    return bool(differences)
+
+
+def run_jobs(jobs, run_dir, workers, progress, ranks=1, common=None, command=None, allow_changed_code=False):
+    """Runs the jobs, `workers` at a time, each after those it depends on; returns the failures.
+    Nothing runs (every job fails with the reason) if a deck variable is wrong or if run_dir holds
+    another run (runrecord); otherwise the run is recorded in run_dir/run.json first."""
+    problems = job_problems(jobs, common)
+    if problems:
+        return {job.name: "not run: " + "; ".join(problems) for job in jobs}
+    problems = runrecord.check(run_dir, jobs, common, allow_changed_code)
+    if problems:
+        return {job.name: "not run: " + runrecord.refusal(run_dir, problems) for job in jobs}
+    runrecord.write(run_dir, jobs, common, command)
     rebuild_summary(run_dir)
     decks = snapshot_decks(run_dir)
     done = {job.name: threading.Event() for job in jobs}

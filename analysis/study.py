@@ -38,7 +38,7 @@ def parse(argv):
                         help="assemble the initial states only (no cycle); a later run without it cycles them")
     parser.add_argument("--dry-run", action="store_true", help="list the jobs and their commands, run nothing")
     parser.add_argument("--quiet", action="store_true", help="report states only, not every progress line")
-    return parser.parse_args(argv)
+    return runner.parse_driver_arguments(parser, argv)
 
 
 def study_jobs(series_names, samples, n, pmax=None):
@@ -54,7 +54,8 @@ def study_jobs(series_names, samples, n, pmax=None):
 
 
 def main(argv=None):
-    args = parse(sys.argv[1:] if argv is None else argv)
+    argv = sys.argv[1:] if argv is None else argv
+    args = parse(argv)
     jobs = study_jobs(args.series, args.samples, args.n, args.pmax)
     if args.assemble_only:
         jobs = [job for job in jobs if job.source is None]
@@ -66,6 +67,9 @@ def main(argv=None):
               f"{args.out}/states", file=sys.stderr)
     common = dict(args.var)
     common.setdefault("thermo_every", 50000)
+    # a wrong value, or a run directory that holds another run, stops here: nothing is written
+    if runner.refused("study", args.out, jobs, common, args.allow_changed_code, "./isopack study"):
+        return 2
     if args.dry_run:
         for job in jobs:
             deps = runner.dependencies(job, jobs)
@@ -77,7 +81,7 @@ def main(argv=None):
           f"{args.jobs} at once on {args.ranks} rank(s) each, into {args.out}")
     os.makedirs(args.out, exist_ok=True)
     failures = runner.run_jobs(jobs, args.out, args.jobs, runner.Progress(quiet_thermo=args.quiet), args.ranks,
-                               common)
+                               common, command=runner.command_line("study", argv), allow_changed_code=args.allow_changed_code)
     return runner.finish("study", args.out, failures)
 
 

@@ -8,6 +8,7 @@
 #include "version.h"
 
 #include "host_check.h"
+#include "check_variables.h"
 #include "compute_contact_local.h"
 #include "compute_packing.h"
 #include "compute_structure_factor.h"
@@ -43,6 +44,11 @@ template <typename Base, typename Style> Base *create_pair(LAMMPS *lmp)
   return new Style(lmp);
 }
 
+Command *create_command(LAMMPS *lmp)
+{
+  return new CheckVariables(lmp);
+}
+
 std::vector<StyleEntry> isopack_styles()
 {
   return {
@@ -56,6 +62,8 @@ std::vector<StyleEntry> isopack_styles()
        (void *) &create_style<Compute, ComputeStructureFactor>},
       {"fix", "press/quasistatic", "stress-controlled periodic cell with the equilibrium test of Agnolin & Roux",
        (void *) &create_style<Fix, FixPressQuasistatic>},
+      {"command", "check_variables", "checks the -var variables of a deck against lammps-inputs/variables.tsv",
+       (void *) &create_command},
   };
 }
 

@@ -12,7 +12,8 @@ const char *const ISOPACK_STYLES[][2] = {{"pair", "gran/hertz/mindlin"},
                                          {"fix", "press/quasistatic"},
                                          {"compute", "packing"},
                                          {"compute", "contact/local"},
-                                         {"compute", "structure/factor"}};
+                                         {"compute", "structure/factor"},
+                                         {"command", "check_variables"}};
 
 void expect_all_styles(LammpsSession &session)
 {

@@ -3,6 +3,7 @@ what it promises (doc/data-formats.md), the summary table parses, a killed run r
 losing or repeating a state, the driver rebuilds summary.tsv from complete states only, and wrong
 variables stop with a message that names them."""
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -11,15 +12,15 @@ import time
 import numpy as np
 import pytest
 
-from analysis import runner
+from analysis import deckvars, runner, runrecord
 
 LMP = os.environ.get("ISOPACK_LMP")
 pytestmark = pytest.mark.skipif(not LMP, reason="ISOPACK_LMP is not set: run through ./isopack test, or "
                                 "eval \"$(./isopack env)\" first")
 
 # Small and quick: loose tolerances, a large time step fraction and a fast approach to jamming.
-QUICK = {"tol_force": 1e-3, "tol_stress": 1e-3, "tol_energy": 1e-6, "dtfrac": 0.1, "imax": 1e-2,
-         "thermo_every": 20000}
+QUICK = {"tol_force": 1e-3, "tol_stress": 1e-3, "tol_energy": 1e-6, "dtfrac": 0.1, "thermo_every": 20000}
+ASSEMBLE = dict(QUICK, imax=1e-2)    # each deck takes only its own variables (variables.tsv)
 N_BEADS = 100
 CYCLE = {"P0": 1e4, "Pmax": 3.1622776601683795e4, "imax_down": 1e-3}
 
@@ -60,7 +61,7 @@ def assembled(tmp_path_factory):
     """State A of 100 beads at 10 kPa."""
     run_dir = str(tmp_path_factory.mktemp("decks"))
     status, output = deck("assemble.lmp", os.path.join(run_dir, "assemble.log"), protocol="A", n=N_BEADS, seed=5,
-                          dir=run_dir, **QUICK)
+                          dir=run_dir, **ASSEMBLE)
     assert status == 0, output
     return run_dir
 
@@ -157,7 +158,7 @@ def test_killed_cycle_resumes_from_its_last_complete_state(assembled, tmp_path):
 def test_reconstructed_vibration_C_from_a_dense_state(assembled, tmp_path):
     run_dir = str(tmp_path)
     status, output = deck("assemble.lmp", os.path.join(run_dir, "c.log"), protocol="C", n=N_BEADS, dir=run_dir,
-                          dense=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **QUICK)
+                          dense=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **ASSEMBLE)
     assert status == 0, output
     (row,) = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
     assert row["state"] == "C-1-00-assemble" and row["mu"] == 0.3 and row["P"] == 1e4
@@ -171,7 +172,7 @@ def test_reconstructed_vibration_C_from_a_dense_state(assembled, tmp_path):
 def test_direct_compression_D_is_loose(tmp_path):
     run_dir = str(tmp_path)
     status, output = deck("assemble.lmp", os.path.join(run_dir, "d.log"), protocol="D", n=N_BEADS, seed=3,
-                          dir=run_dir, **QUICK)
+                          dir=run_dir, **ASSEMBLE)
     assert status == 0, output
     (row,) = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
     assert row["P"] == 1e3 and row["mu"] == 0.3 and row["equilibrated"] == 1.0
@@ -190,20 +191,29 @@ def test_unconverged_state_is_recorded_as_such(assembled, tmp_path):
 
 
 @pytest.mark.parametrize("deck_name, variables, message", [
-    ("assemble.lmp", {"protocol": "E"}, "unknown protocol E; expected -var protocol A, B, C or D"),
+    ("assemble.lmp", {"protocol": "E"}, "assemble.lmp: protocol must be one of A, B, C, D (got 'E')"),
     ("assemble.lmp", {}, "unknown protocol NONE"),
-    ("assemble.lmp", {"protocol": "A", "P0": 0}, "P0 must be > 0 (got 0)"),
-    ("assemble.lmp", {"protocol": "D", "P0": -5}, "P0 must be > 0 (got -5)"),
+    ("assemble.lmp", {"protocol": "A", "P0": 0}, "assemble.lmp: P0 must be a number > 0 (got '0')"),
+    ("assemble.lmp", {"protocol": "D", "P0": -5}, "P0 must be a number > 0 (got '-5')"),
     ("assemble.lmp", {"protocol": "C", "dense": "/nonexistent/dense.restart"},
      "input file /nonexistent/dense.restart (-var dense) does not exist"),
-    ("assemble.lmp", {"protocol": "A", "dtfrac": 0}, "dtfrac must be in (0, 0.5] (got 0)"),
+    ("assemble.lmp", {"protocol": "A", "dtfrac": 0}, "dtfrac must be a number in (0, 0.5] (got '0')"),
+    # the probe of issue 16: each of these ran (a misspelled name with the default), or failed late or obscurely
+    ("assemble.lmp", {"protocol": "A", "zeeta": 0.3},
+     "assemble.lmp: unknown variable 'zeeta' (-var zeeta 0.3); did you mean 'zeta'?"),
+    ("assemble.lmp", {"protocol": "A", "zeta": "abc"}, "assemble.lmp: zeta must be a number >= 0 (got 'abc')"),
+    ("assemble.lmp", {"protocol": "A", "E": "1e400"}, "E must be a number > 0 (got '1e400': out of the range"),
+    ("assemble.lmp", {"protocol": "A", "imax": 0, "n": 100}, "assemble.lmp: imax must be a number > 0 (got '0')"),
+    ("assemble.lmp", {"protocol": "A", "mu": 0.3}, "unknown variable 'mu' (-var mu 0.3); it is a variable of cycle.lmp"),
     ("cycle.lmp", {"series": "A", "P0": 1e4, "start": "/nonexistent/A.restart"},
      "input file /nonexistent/A.restart (-var start) does not exist"),
     ("cycle.lmp", {"series": "A", "P0": 1e4}, "give the start state with -var start FILE.restart"),
     ("cycle.lmp", {"series": "A", "start": "STATE"}, "give the pressure of the start state with -var P0"),
     ("cycle.lmp", {"start": "STATE"}, "give the series name with -var series NAME"),
-    ("cycle.lmp", {"series": "A", "P0": 0, "start": "STATE"}, "P0 must be > 0 (got 0)"),
+    ("cycle.lmp", {"series": "A", "P0": 0, "start": "STATE"}, "cycle.lmp: P0 must be a number > 0 (got '0')"),
     ("cycle.lmp", {"series": "A", "P0": 1e4, "Pmax": 1e3, "start": "STATE"}, "Pmax (1000.0) must be >= P0"),
+    ("cycle.lmp", {"series": "A", "P0": 1e4, "start": "STATE", "imax": 1e-3},
+     "cycle.lmp: unknown variable 'imax' (-var imax 0.001); it is a variable of assemble.lmp, not of this deck"),
 ])
 def test_wrong_variables_stop_with_a_message(assembled, tmp_path, deck_name, variables, message):
     variables = dict(variables, dir=str(tmp_path))
@@ -281,3 +291,65 @@ def test_decompression_that_broke_the_network_no_longer_does(tmp_path, imax_cont
     assert ("WARNING: cycle.lmp: the contact network of D-1-06-down broke" in output) == breaks
     if not breaks:
         assert all(row["broken_steps"] == 0 for name, row in rows.items() if name >= "D-1-06")
+
+
+@pytest.mark.parametrize("ranks", [1, 2])
+@pytest.mark.parametrize("deck_name, name, value", [
+    ("assemble.lmp", "zeeta", "0.3"), ("assemble.lmp", "dtfrac", "5"), ("assemble.lmp", "n", "-5"),
+    ("assemble.lmp", "seed", "1.5"), ("cycle.lmp", "broken_stress", "2"), ("cycle.lmp", "imax_contract", "-1e-5"),
+])
+def test_decks_and_drivers_refuse_a_variable_in_the_same_words(tmp_path, deck_name, name, value, ranks):
+    """check_variables (C++, in the decks, on every rank) and analysis.deckvars (the drivers' --var)."""
+    if ranks == 2 and shutil.which("mpirun") is None:
+        pytest.skip("mpirun is not installed")
+    (expected,) = deckvars.problems({name: value}, [deck_name])
+    command = runner.deck_command(deck_name, {"dir": str(tmp_path), name: value}, str(tmp_path / "bad.log"), ranks)
+    result = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert result.returncode != 0
+    assert "ERROR: " + expected in result.stdout + result.stderr
+    assert not os.path.exists(tmp_path / "states")
+
+
+def test_the_variables_table_lists_every_variable_of_the_decks_and_the_docs_name_them():
+    """variables.tsv against the decks: each `index` variable and each one looked up with is_defined
+    (a variable given only with -var) is in the table for its deck, and each table entry is used."""
+    table = deckvars.load()
+    used = {}
+    for deck_name in ("settings.lmp", "assemble.lmp", "cycle.lmp"):
+        with open(os.path.join(runner.deck_dir(), deck_name)) as handle:
+            text = handle.read()
+        names = set(re.findall(r"variable\s+(\w+)\s+index", text)) | set(re.findall(r"is_defined\(variable,(\w+)\)", text))
+        names.discard("fresh_pair")    # set by assemble.lmp itself, for system.lmp
+        for name in names:
+            entries = [v for v in table if v.name == name]
+            assert entries, f"{deck_name}: variable {name} is not in variables.tsv"
+            if deck_name != "settings.lmp":
+                assert entries[0].used_by(deck_name), f"variables.tsv: {name} is used by {deck_name}"
+            used.setdefault(name, set()).add(deck_name)
+    for variable in table:
+        assert variable.name in used, f"variables.tsv: {variable.name} is used by no deck"
+        if variable.decks == "all":
+            assert "settings.lmp" in used[variable.name] or variable.name == "deckdir", variable.name
+    with open(os.path.join(runner.root_dir(), "doc", "study.md")) as handle:
+        study = handle.read()
+    for variable in table:
+        assert f"`{variable.name}`" in study, f"doc/study.md does not describe the variable {variable.name}"
+
+
+def test_the_runner_gives_each_deck_its_own_variables(assembled, tmp_path):
+    """run_jobs on a directory written by the decks alone (no run.json: adopted after checking its
+    states), with variables of both decks: each deck gets its own, the run is recorded."""
+    run_dir = str(tmp_path / "run")
+    shutil.copytree(os.path.join(assembled, "states"), os.path.join(run_dir, "states"))
+    job = runner.Job(series="A", sample=1, protocol="A", n=N_BEADS, seed=5, pmax=CYCLE["Pmax"],
+                     extra=dict(ASSEMBLE, imax_down=1e-3))
+    failures = runner.run_jobs([job], run_dir, 1, runner.Progress(quiet_thermo=True))
+    assert failures == {}
+    rows = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    assert [r["state"] for r in rows] == ["A-1-00-assemble", "A-1-01-up", "A-1-02-down"]
+    record = runrecord.load(run_dir)
+    assert record["jobs"]["A-1"]["n"] == N_BEADS and record["jobs"]["A-1"]["cycle"]["variables"]["imax_down"] == "0.001"
+    assert "imax" in record["jobs"]["A-1"]["assemble"] and "imax" not in record["jobs"]["A-1"]["cycle"]["variables"]
+    again = runner.run_jobs([runner.Job(series="A", sample=1, protocol="A", n=2 * N_BEADS, seed=5, pmax=CYCLE["Pmax"],
+                                        extra=dict(ASSEMBLE, imax_down=1e-3))], run_dir, 1, runner.Progress())
+    assert "A-1: n was 100, now 200" in again["A-1"]
