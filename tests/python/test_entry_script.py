@@ -70,6 +70,15 @@ def test_lmp_runs_a_deck_with_the_plugin(tmp_path, ranks):
         assert "ISOPACK_PROCS 2" in result.stdout
 
 
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_lmp_refuses_a_missing_input_file_at_once(tmp_path, ranks):
+    """Under mpirun, LAMMPS's ranks spun for ever on a missing -in file (the issue 16 probe)."""
+    args = (["-np", "2"] if ranks == 2 else []) + ["-in", "missing.lmp", "-log", "none"]
+    result = subprocess.run([ISOPACK, "lmp", *args], capture_output=True, text=True, timeout=60, cwd=tmp_path)
+    assert result.returncode != 0
+    assert f"input file 'missing.lmp' (-in) does not exist (working directory {tmp_path})" in result.stderr
+
+
 def test_lmp_rejects_bad_rank_count():
     result = run("lmp", "-np", "two", "-h")
     assert result.returncode != 0
