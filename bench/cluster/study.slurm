@@ -15,8 +15,17 @@ cd "${SLURM_SUBMIT_DIR:-$(dirname "$0")/../..}"
 
 RANKS=${RANKS:-4}                        # ranks per sample: 4000 beads scale well to about 4-8 ranks
 JOBS=$(( SLURM_NTASKS / RANKS ))         # samples at once
-# each sample's LAMMPS under srun inside the allocation (the runner appends the rank count)
-export MPI_LAUNCHER="srun --exclusive --ntasks"
+if [ "$JOBS" -lt 1 ]; then
+  echo "study.slurm: RANKS=$RANKS ranks per sample need at least $RANKS tasks; this allocation has $SLURM_NTASKS" >&2
+  exit 2
+fi
+# each sample's LAMMPS inside the allocation (the runner appends the rank count). A plain `srun`
+# cannot start an Open MPI built without Slurm's PMI (Debian's: "OMPI was not built with SLURM's PMI
+# support"); srun's PMIx plugin can, where Slurm has it; otherwise the runner's own mpirun (within the
+# allocation). MPI_LAUNCHER given to sbatch overrides.
+if [ -z "${MPI_LAUNCHER:-}" ] && srun --mpi=list 2>&1 | grep -q pmix; then
+  export MPI_LAUNCHER="srun --mpi=pmix --exclusive --ntasks"
+fi
 
 # build once (LAMMPS is cached under ~/.cache/isopack; see tools/setup.sh), then run the campaign
 ./isopack build
