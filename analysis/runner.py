@@ -306,24 +306,25 @@ def job_problems(jobs, common=None):
         if message not in problems:
             problems.append(message)
 
-    checked = set()
-    for job in jobs:
-        given = dict(common or {}, **job.extra)
-        for name in given:
+    def add_variables(variables, decks):
+        for name in variables:
             if name in JOB_VARIABLES:
                 add(f"--var {name}: set by the runner from {JOB_VARIABLES[name]}, not as a deck variable")
+        if decks:
+            for message in deckvars.problems({k: v for k, v in variables.items() if k not in JOB_VARIABLES},
+                                             decks, table):
+                add(message)
+
+    # a common variable goes to every deck of every job that knows it (an assembly's imax is not
+    # given to A0's cycle): it must be known to one of them; a job's own, to one of its decks
+    add_variables(common or {}, sorted({deck for job in jobs for deck in runrecord.job_decks(job)}))
+    for job in jobs:
         if job.n < 2:
             add(f"n = {job.n}: a packing needs at least 2 beads (--n)")
         if job.cycle and not (math.isfinite(job.pmax) and job.pmax >= job.pressure):
             add(f"{job.series}: the top of the cycle {job.pmax:g} Pa must be at least the pressure of its start "
                 f"state, {job.pressure:g} Pa (--pmax)")
-        decks = runrecord.job_decks(job)
-        variables = {k: v for k, v in given.items() if k not in JOB_VARIABLES}
-        key = (tuple(decks), tuple(sorted((k, str(v)) for k, v in variables.items())))
-        if decks and key not in checked:
-            checked.add(key)
-            for message in deckvars.problems(variables, decks, table):
-                add(message)
+        add_variables(job.extra, runrecord.job_decks(job))
     return problems
 
 

@@ -173,3 +173,7 @@ def test_study_checks_its_arguments_and_variables_before_anything_is_written(tmp
         assert stop.value.code == 2 and message in capsys.readouterr().err, extra
     assert not os.path.exists(run_dir)
     assert study.main(["--dry-run", "--series", "A", "--samples", "1", "--out", run_dir, "--var", "zeta", "0.3"]) == 0
+    # a variable of the assembly is for the jobs that assemble: A0 cycles A's state
+    assert study.main(["--dry-run", "--series", "A", "A0", "--samples", "1", "--out", run_dir, "--var", "imax", "1e-4"]) == 0
+    assert study.main(["--dry-run", "--series", "A0", "--samples", "1", "--out", run_dir, "--var", "imax", "1e-4"]) == 2
+    assert "unknown variable 'imax' (-var imax 1e-4); it is a variable of assemble.lmp" in capsys.readouterr().err
