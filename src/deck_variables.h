@@ -14,7 +14,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
+#include <filesystem>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -141,7 +141,8 @@ inline std::string value_problem(const std::string &form, const std::string &val
   if (form == "path") {
     ok = !value.empty();
   } else if (form == "file") {
-    ok = !value.empty() && std::ifstream(value).good();
+    std::error_code error;
+    ok = !value.empty() && std::filesystem::is_regular_file(value, error);
   } else if (form == "name") {
     ok = std::regex_match(value, std::regex("^[A-Za-z0-9_]+$"));
   } else if (form.rfind("integer>=", 0) == 0) {

@@ -30,6 +30,7 @@ TEST(DeckVariables, FormsAcceptTheirValuesOnly)
   EXPECT_EQ(value_problem("name", "A 0"), "a name of letters, digits and _");
   EXPECT_EQ(value_problem("path", ""), "a path");
   EXPECT_EQ(value_problem("file", "/nonexistent/file"), "an existing file");
+  EXPECT_EQ(value_problem("file", "/"), "an existing file");    // a folder is no file (as in deckvars.py)
   EXPECT_NE(value_problem("percent", "3").find("unknown form 'percent'"), std::string::npos);
 }
 
