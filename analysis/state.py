@@ -118,3 +118,27 @@ def load_state(run_dir, state):
     if grains.count == 0:
         raise AnalysisError(f"{grain_dump.path}: no grains")
     return grains, contacts_from_snapshot(contact_dump, grains)
+
+
+def replicate(grains, contacts, copies=(2, 2, 2)):
+    """The periodic state tiled copies[0] x copies[1] x copies[2] times: still an equilibrium state of the
+    larger cell, with the same contacts in every copy (each joined to the copy of its partner that is
+    its minimum image in the larger cell). Copy s of grain k is grain k + n (s0 + c0 (s1 + c1 s2))."""
+    copies = np.asarray(copies)
+    shifts = np.array(np.meshgrid(*[np.arange(c) for c in copies], indexing="ij")).reshape(3, -1).T[:, ::-1]
+    shifts = shifts[np.lexsort(shifts.T[::-1])][:, ::-1]    # s0 fastest
+    n = grains.count
+    number = lambda s: s[..., 0] + copies[0] * (s[..., 1] + copies[1] * s[..., 2])
+    positions = (grains.positions[None] + shifts[:, None, :] * grains.box).reshape(-1, 3)
+    branch = grains.minimum_image(grains.positions[contacts.i] - grains.positions[contacts.j])
+    # the partner of copy s of i lies at x_i + s L - r = x_j + m L: in copy (s + m) mod copies
+    image = np.round((grains.positions[contacts.i] - branch - grains.positions[contacts.j]) / grains.box)
+    partner = np.mod(shifts[:, None, :] + image[None].astype(int), copies)
+    tile = lambda values: np.concatenate([values] * len(shifts))
+    replica = Grains(np.arange(1, len(shifts) * n + 1), tile(grains.radii), positions, grains.box * copies,
+                     None if grains.masses is None else tile(grains.masses),
+                     None if grains.velocities is None else tile(grains.velocities))
+    i = (number(shifts)[:, None] * n + contacts.i[None]).ravel()
+    j = (number(partner) * n + contacts.j[None]).ravel()
+    return replica, Contacts(i, j, tile(contacts.normal_force), tile(contacts.viscous_force),
+                             np.concatenate([contacts.tangential] * len(shifts)), tile(contacts.overlap))
