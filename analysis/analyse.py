@@ -11,6 +11,7 @@ import numpy as np
 from . import AnalysisError
 from .cycles import branches, pair_set
 from .metrics import force_carrying, rattler_mask, state_metrics
+from .moduli import MODULI_METRICS, STIFFNESS_COMPONENTS, state_moduli
 from .rattlers import TOUCH_TOLERANCE, push_rattlers
 from .readers import read_summary, state_paths
 from .state import Grains, Material, load_state
@@ -25,7 +26,7 @@ COMPACT_FORMAT = 1       # layout version of states/<stem>.npz
 COMPACT_FIELDS = ("format", "seed", "gap_range", "metric_names", "metric_values", "forces", "pair_r", "pair_g",
                   "z_one", "z_two", "rattler_contacts")
 GEOMETRY_FIELDS = ("radii", "positions", "box", "moved", "moved_positions")
-INTEGER_METRICS = {"n", "contacts"}
+INTEGER_METRICS = {"n", "contacts", "network_contacts", "load_bearing_contacts"}
 FORCE_GRID = 0.01        # a stored f stays on the side of every multiple of this that its exact value is on
 
 
@@ -74,8 +75,10 @@ class Analysis:
 def analyse_runs(run_dirs, seed=1):
     rows = summary_rows(run_dirs)
     reference_states = prediction_references(rows)
+    frictional = frictional_samples(rows)
     gap_grid = make_gap_grid()
-    states = [state_result(run_dir, row, gap_grid, (run_dir, row["state"]) in reference_states, seed)
+    states = [state_result(run_dir, row, gap_grid, (run_dir, row["state"]) in reference_states, seed,
+                           frictional[sample_of(run_dir, row)])
               for run_dir, row in rows]
     analysis = Analysis(states, gap_grid, material=_material(states[0].row))
     for state in states:
@@ -98,6 +101,23 @@ def summary_rows(run_dirs):
 
 def make_gap_grid():
     return np.linspace(0.0, GAP_RANGE, GAP_POINTS)
+
+
+def sample_of(run_dir, row):
+    return run_dir, row["series"], row["sample"]
+
+
+def frictional_samples(rows):
+    """Whether each sample's contacts have a tangential stiffness in the moduli (doc/moduli.md): those of
+    a sample cycled with mu > 0. The assembled state is the first state of its sample's cycle, so it
+    takes the cycle's friction (A's frictionless assembly is cycled with mu = 0.3, A0's with 0); a sample
+    with no cycle state yet is frictional, as the study cycles every series but A0 with mu = 0.3."""
+    cycle = {}
+    for run_dir, row in rows:
+        if row["leg"] != "assemble":
+            cycle.setdefault(sample_of(run_dir, row), []).append(row.get("mu", float("nan")))
+    return {sample_of(run_dir, row): not all(mu == 0 for mu in cycle.get(sample_of(run_dir, row), [1.0]))
+            for run_dir, row in rows}
 
 
 def _branch_entry(state):
@@ -125,11 +145,12 @@ def _material(row):
     return Material(row["E"], row["nu"])
 
 
-def state_result(run_dir, row, gap_grid, keep_pairs, seed):
-    """One state measured from its dumps or, when neither dump is there, read from its states/<stem>.npz."""
+def state_result(run_dir, row, gap_grid, keep_pairs, seed, frictional=True):
+    """One state measured from its dumps or, when neither dump is there, read from its states/<stem>.npz.
+    `frictional`: whether its contacts have a tangential stiffness in the moduli (frictional_samples)."""
     dumps = state_paths(run_dir, row["state"])
     if any(os.path.isfile(path) for path in dumps):
-        return _analyse_state(run_dir, row, gap_grid, keep_pairs, seed)
+        return _analyse_state(run_dir, row, gap_grid, keep_pairs, seed, frictional)
     path = compact_path(run_dir, row["state"])
     if not os.path.isfile(path):
         raise AnalysisError(f"{path}: file missing, and no dumps ({', '.join(os.path.basename(p) for p in dumps)}) "
@@ -137,10 +158,12 @@ def state_result(run_dir, row, gap_grid, keep_pairs, seed):
     return read_compact(path, row, run_dir, gap_grid, keep_pairs, seed)
 
 
-def _analyse_state(run_dir, row, gap_grid, keep_pairs, seed):
+def _analyse_state(run_dir, row, gap_grid, keep_pairs, seed, frictional=True):
     grains, contacts = load_state(run_dir, row["state"])
     material = _material(row)
     metrics = state_metrics(grains, contacts, material, pressure=row["P"])
+    stiffness_ratio = material.stiffness_ratio if frictional else 0.0    # K_T = alpha_T K_N, or none
+    metrics.update(state_moduli(grains, contacts, stiffness_ratio, metrics["threshold"]))
     carrying = force_carrying(contacts, metrics["threshold"])
     diameter = metrics["diameter"]
     forces = carrying.normal_force / metrics["meanN"] if carrying.count else np.zeros(0)
@@ -231,6 +254,8 @@ def read_compact(path, row, run_dir, gap_grid, keep_pairs, seed):
     _check_compact(path, fields, gap_grid, seed)
     metrics = {str(name): int(value) if name in INTEGER_METRICS else float(value)
                for name, value in zip(fields["metric_names"], fields["metric_values"])}
+    for name in MODULI_METRICS + STIFFNESS_COMPONENTS:    # a dataset exported before the moduli lacks them
+        metrics.setdefault(name, float("nan"))
     geometry = _compact_geometry(path, fields) if keep_pairs else None
     return StateResult(row, run_dir, metrics, fields["forces"].astype(float), fields["pair_r"], fields["pair_g"],
                        fields["z_one"], fields["z_two"], fields["rattler_contacts"].astype(int),

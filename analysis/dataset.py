@@ -18,9 +18,11 @@ import sys
 import time
 
 from . import AnalysisError
-from .analyse import compact_path, make_gap_grid, prediction_references, state_result, summary_rows, write_compact
+from .analyse import (compact_path, frictional_samples, make_gap_grid, prediction_references, sample_of,
+                      state_result, summary_rows, write_compact)
 from .runner import root_dir, stem_key
 
+MODULI_COLUMNS = ("B", "G", "BV", "GV")     # summary.tsv columns the analysis adds (doc/moduli.md)
 JOB_COLUMNS = ["series", "sample", "states", "steps", "wall_s", "commit", "host", "cpu", "exported"]
 
 
@@ -30,17 +32,26 @@ def export(run_dirs, dest, series=None, seed=1):
     _refuse_own_run(run_dirs, dest)
     rows = _selected_rows(run_dirs, series)
     os.makedirs(os.path.join(dest, "states"), exist_ok=True)
-    references = prediction_references([(run_dir, row) for run_dir, row, _ in rows])
+    typed = [(run_dir, row) for run_dir, row, _ in rows]
+    references = prediction_references(typed)
+    frictional = frictional_samples(typed)
     gap_grid = make_gap_grid()
-    for run_dir, row, _ in rows:
-        result = state_result(run_dir, row, gap_grid, (run_dir, row["state"]) in references, seed)
+    for run_dir, row, text in rows:
+        result = state_result(run_dir, row, gap_grid, (run_dir, row["state"]) in references, seed,
+                              frictional[sample_of(run_dir, row)])
         write_compact(result, compact_path(dest, row["state"]), seed)
+        text.update(moduli_columns(result.metrics))
     # the tables last: a row never names a state file not yet written
     header, kept, replaced = _merged_summary(dest, rows)
-    _write_table(os.path.join(dest, "summary.tsv"), header, kept)
+    write_table(os.path.join(dest, "summary.tsv"), header, kept)
     jobs = {(text["series"], text["sample"]) for _, _, text in rows}
     _write_jobs(dest, kept, jobs)
     return len(rows), replaced
+
+
+def moduli_columns(metrics):
+    """The summary.tsv cells of the elastic moduli (doc/moduli.md), as text."""
+    return {name: f"{metrics.get(name, float('nan')):.10g}" for name in MODULI_COLUMNS}
 
 
 def _refuse_own_run(run_dirs, dest):
@@ -54,7 +65,7 @@ def _selected_rows(run_dirs, series):
     rows = []
     for run_dir in run_dirs:
         typed = [row for _, row in summary_rows([run_dir])]
-        _, texts = _read_table(os.path.join(run_dir, "summary.tsv"))
+        _, texts = read_table(os.path.join(run_dir, "summary.tsv"))
         rows += [(run_dir, row, text) for row, text in zip(typed, texts) if not series or row["series"] in series]
     if not rows:
         raise AnalysisError(f"{', '.join(run_dirs)}: no state of series {' '.join(series)}")
@@ -64,7 +75,7 @@ def _selected_rows(run_dirs, series):
 def _merged_summary(dest, rows):
     """dest's summary.tsv with the exported rows in place of those of the same state, in state order;
     columns: dest's, then any new ones (a cell a row lacks is nan)."""
-    header, kept = _read_table(os.path.join(dest, "summary.tsv"))
+    header, kept = read_table(os.path.join(dest, "summary.tsv"))
     exported = {text["state"]: text for _, _, text in rows}
     replaced = sum(1 for row in kept if row["state"] in exported)
     kept = [row for row in kept if row["state"] not in exported] + list(exported.values())
@@ -77,7 +88,7 @@ def _merged_summary(dest, rows):
 def _write_jobs(dest, summary, jobs):
     """jobs.tsv: the rows of `jobs` (series, sample) made again from dest's summary, the others kept."""
     path = os.path.join(dest, "jobs.tsv")
-    _, known = _read_table(path)
+    _, known = read_table(path)
     table = {(row["series"], row["sample"]): row for row in known}
     provenance = {"commit": git_commit(), "host": socket.gethostname(), "cpu": cpu_model(),
                   "exported": time.strftime("%Y-%m-%d")}
@@ -86,7 +97,7 @@ def _write_jobs(dest, summary, jobs):
         table[(series, sample)] = dict(provenance, series=series, sample=sample, states=str(len(states)),
                                        steps=_total(states, "steps"), wall_s=_total(states, "wall_s"))
     ordered = sorted(table.values(), key=lambda row: (row["series"], int(row["sample"])))
-    _write_table(path, JOB_COLUMNS, ordered)
+    write_table(path, JOB_COLUMNS, ordered)
 
 
 def _total(rows, column):
@@ -114,7 +125,7 @@ def cpu_model():
     return platform.processor() or "unknown"
 
 
-def _read_table(path):
+def read_table(path):
     """A tab-separated table as (header, rows of text); ([], []) when there is none yet."""
     if not os.path.isfile(path):
         return [], []
@@ -123,7 +134,7 @@ def _read_table(path):
         return list(reader.fieldnames or []), list(reader)
 
 
-def _write_table(path, header, rows):
+def write_table(path, header, rows):
     temporary = path + ".tmp"
     with open(temporary, "w", newline="") as out:
         writer = csv.DictWriter(out, header, restval="nan", delimiter="\t", lineterminator="\n")

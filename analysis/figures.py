@@ -74,17 +74,28 @@ def save(fig, out_dir, stem):
     return paths
 
 
-def _cycle_figure(analysis, out_dir, stem, panels, title):
-    fig, axes = plt.subplots(len(panels), 1, figsize=(6.4, 3.6 * len(panels)), squeeze=False)
+def _stacked(count):
+    return plt.subplots(count, 1, figsize=(6.4, 3.6 * count), squeeze=False)
+
+
+def _save_stacked(fig, axes, out_dir, stem, title):
+    for ax in axes[:, 0]:
+        ax.legend(fontsize=7)
+    axes[0, 0].set_title(title, fontsize=9)
+    return save(fig, out_dir, stem)
+
+
+def _cycle_figure(analysis, out_dir, stem, panels, title, yscale="linear"):
+    fig, axes = _stacked(len(panels))
     for ax, (name, ylabel, scale) in zip(axes[:, 0], panels):
         for series in analysis.series_names():
             plot_cycle(ax, analysis, series, name, scale)
         paper_markers(ax, analysis, name, scale)
         pressure_axis(ax, analysis)
+        if any((np.asarray(line.get_ydata(), float) > 0).any() for line in ax.lines):    # a dataset may lack them
+            ax.set_yscale(yscale)
         ax.set_ylabel(ylabel)
-        ax.legend(fontsize=7)
-    axes[0, 0].set_title(title, fontsize=9)
-    return save(fig, out_dir, stem)
+    return _save_stacked(fig, axes, out_dir, stem, title)
 
 
 def fig01_phi(analysis, out_dir):
@@ -270,10 +281,49 @@ def fig13_z_pressure_unloading(analysis, out_dir):
                              "Fig. 13: z vs P on unloading vs homogeneous expansion", "z", draw)
 
 
+def fig14_moduli_pressure(analysis, out_dir):
+    return _cycle_figure(analysis, out_dir, "fig14_moduli_pressure",
+                         [("B", "B (MPa)", 1e-6), ("G", "G (MPa)", 1e-6)],
+                         "Paper III: bulk (a) and shear (b) moduli of the stiffness matrix", yscale="log")
+
+
+def _state_figure(analysis, out_dir, stem, panels, xlabel, title):
+    """Every state as a point, per series, loading filled and unloading hollow: panels of (x getter,
+    y getter, y label)."""
+    fig, axes = _stacked(len(panels))
+    for ax, (x_of, y_of, ylabel) in zip(axes[:, 0], panels):
+        for series in analysis.series_names():
+            colour, marker = style(analysis, series)
+            for branch, face in (("up", colour), ("down", "none")):
+                states = [s for sample in analysis.samples_of(series) for s in sample[branch]]
+                if states:
+                    ax.plot([x_of(s) for s in states], [y_of(s) for s in states], linestyle="none",
+                            marker=marker, color=colour, markerfacecolor=face, label=f"{series} {branch}")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+    return _save_stacked(fig, axes, out_dir, stem, title)
+
+
+def fig15_voigt_ratios(analysis, out_dir):
+    ratio = lambda name: (lambda s: s.value(name) / s.value(name + "V"))
+    return _state_figure(analysis, out_dir, "fig15_voigt_ratios",
+                         [(curves.metric("zstar"), ratio("B"), r"$B/B_V$"),
+                          (curves.metric("zstar"), ratio("G"), r"$G/G_V$")], r"$z^*$",
+                         "Paper III: moduli over their Voigt (affine) estimates")
+
+
+def fig16_shear_indeterminacy(analysis, out_dir):
+    return _state_figure(analysis, out_dir, "fig16_shear_indeterminacy",
+                         [(curves.metric("indeterminacy"), curves.metric("G_reduced"),
+                           r"$G a / \langle K_N \rangle$")], "degree of force indeterminacy per grain",
+                         "Paper III: shear modulus against the degree of force indeterminacy")
+
+
 FIGURES = {f.__name__: f for f in (fig01_phi, fig02_zstar_x0, fig03_cycles_A, fig04_Z2_M1_M2,
                                    fig05_force_distribution, fig06_dphi_irr, fig07_pair_correlation,
                                    fig08_z_one, fig09_z_two, fig10_z_prediction, fig11_phi_prediction,
-                                   fig12_z_phi_unloading, fig13_z_pressure_unloading)}
+                                   fig12_z_phi_unloading, fig13_z_pressure_unloading, fig14_moduli_pressure,
+                                   fig15_voigt_ratios, fig16_shear_indeterminacy)}
 
 CAPTIONS = {
     "fig01_phi": "Solid fraction Phi against P (kappa^-1 on top), loading (filled, solid) and unloading "
@@ -292,4 +342,10 @@ CAPTIONS = {
     "fig12_z_phi_unloading": "z against Phi on unloading, and the homogeneous-expansion prediction from the "
                              "top state.",
     "fig13_z_pressure_unloading": "z against P on unloading, and the expansion prediction (z, P).",
+    "fig14_moduli_pressure": "Bulk and shear moduli B, G of the contact network's stiffness matrix against P "
+                             "(doc/moduli.md).",
+    "fig15_voigt_ratios": "B/B_V and G/G_V, moduli over their Voigt (affine) estimates, against z*; every "
+                          "state, loading filled, unloading hollow.",
+    "fig16_shear_indeterminacy": "G a/<K_N> against the degree of force indeterminacy per grain "
+                                 "(3 N_c - 6 N_g + zero modes of the load-bearing network, over n).",
 }

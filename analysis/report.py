@@ -3,6 +3,7 @@ import os
 
 from .figures import CAPTIONS
 from .runner import comparison_with_paper
+from .tables import moduli_rows
 
 LANDMARK_COLUMNS = ("phi", "zstar", "x0", "Z2", "M1", "M2")    # the summary columns comparison_with_paper reads
 
@@ -32,6 +33,26 @@ def landmark_lines(analysis):
     return comparison_with_paper(rows)
 
 
+def moduli_section(analysis):
+    """Paper III's moduli of the initial states, per series (doc/moduli.md)."""
+    lines = ["## Elastic moduli (paper III)", "",
+             "Bulk and shear moduli of the contact network's stiffness matrix (every contact with h > 0 elastic, "
+             "K_N = (3/2)N/h, K_T = α_T K_N, or 0 in a frictionless cycle; grains' translations and rotations "
+             "relaxed), and their Voigt (affine) estimates B_V, G_V; initial states, MPa (doc/moduli.md). Every "
+             "state's values are in states.csv and in the columns B, G, BV, GV of summary.tsv; Figs. 14-16.", "",
+             "| series | samples | P (kPa) | B | G | B_V | G_V | B/B_V | G/G_V |", "|---|---|---|---|---|---|---|---|---|"]
+    for series, samples, pressure, values in moduli_rows(analysis):
+        cells = [_mean_sd(values[name], 1e-6) for name in ("B", "G", "BV", "GV")]
+        cells += [_mean_sd(values[name], 1.0) for name in ("B/BV", "G/GV")]
+        lines.append(f"| {series} | {samples} | {pressure / 1e3:g} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def _mean_sd(pair, scale):
+    mean, std = pair
+    return "-" if mean != mean else f"{mean * scale:.4g} ± {std * scale:.2g}"
+
+
 def write_report(analysis, out_dir, figure_paths, table_paths, checks, energy_rows, run_dirs):
     path = os.path.join(out_dir, "report.md")
     lines = ["# IsoPack analysis report", "",
@@ -58,6 +79,7 @@ def write_report(analysis, out_dir, figure_paths, table_paths, checks, energy_ro
                          f"{_pm(values['dphi_cycle'])} |")
     else:
         lines.append("No complete cycle (back to the initial pressure) in these runs.")
+    lines += [""] + moduli_section(analysis)
     lines += ["", "## Checks", "", "| check | min | max |", "|---|---|---|"]
     for name, (low, high) in checks.items():
         lines.append(f"| {name} | {low:.6g} | {high:.6g} |")

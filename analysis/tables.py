@@ -6,12 +6,15 @@ import numpy as np
 
 from . import curves
 from .cycles import sample_average
+from .dataset import MODULI_COLUMNS, moduli_columns, read_table, write_table
+from .moduli import MODULI_METRICS, STIFFNESS_COMPONENTS
 from .reference import ASSEMBLING, TABLE_COLUMNS, TABLE_I
 
 PERCENT = {"x0"}
 SUMMARY_COMPARED = ["phi", "z", "zstar", "x0", "Z2", "M1", "M2", "wtilde", "meanN", "Z53", "Z53t", "P_eq7"]
 STATE_COLUMNS = ["P", "P_virial", "kappa", "phi", "z", "zstar", "x0", "Z2", "Z53", "Z53t", "M1", "M2", "meanN",
-                 "wtilde", "wtilde_eq12", "P_eq7", "zI0", "zII0", "contacts", "n"]
+                 "wtilde", "wtilde_eq12", "P_eq7", "zI0", "zII0", "contacts", "n"] + list(MODULI_METRICS) \
+    + list(STIFFNESS_COMPONENTS)
 
 
 def table_one(analysis):
@@ -66,6 +69,8 @@ def _number(value):
 
 
 def write_states(analysis, out_dir):
+    """states.csv in out_dir; and B, G, BV, GV into the summary.tsv of each analysed run made by the decks
+    (write_moduli_summary)."""
     path = os.path.join(out_dir, "states.csv")
     with open(path, "w", newline="") as out:
         writer = csv.writer(out)
@@ -73,9 +78,36 @@ def write_states(analysis, out_dir):
                         + [f"summary_{c}" for c in SUMMARY_COMPARED])
         for s in analysis.states:
             writer.writerow([s.run_dir, s.row["series"], s.row["sample"], s.row["leg"], s.row["state"]]
-                            + [_number(s.metrics[c]) for c in STATE_COLUMNS]
+                            + [_number(s.value(c)) for c in STATE_COLUMNS]
                             + [_number(s.row.get(c, float("nan"))) for c in SUMMARY_COMPARED])
+    write_moduli_summary(analysis)
     return [path]
+
+
+def write_moduli_summary(analysis):
+    """Adds (or replaces) the columns B, G, BV, GV in the summary.tsv of every analysed run directory made
+    by the decks, one whose summary.tsv the drivers rebuild from its states/*.row files (doc/moduli.md):
+    there the row files are the record, summary.tsv a table made from them. A reference dataset or a
+    hand-made run (no row files) is not written; `analysis.dataset export` puts the columns into a
+    dataset's summary.tsv. Returns the paths written."""
+    written = []
+    for run_dir in dict.fromkeys(state.run_dir for state in analysis.states):
+        if not _made_by_the_decks(run_dir):
+            continue
+        values = {s.row["state"]: moduli_columns(s.metrics) for s in analysis.states if s.run_dir == run_dir}
+        path = os.path.join(run_dir, "summary.tsv")
+        header, rows = read_table(path)    # read again now: a row a deck appended meanwhile is kept
+        header += [name for name in MODULI_COLUMNS if name not in header]
+        for row in rows:
+            row.update(values.get(row.get("state"), {}))
+        write_table(path, header, rows)
+        written.append(path)
+    return written
+
+
+def _made_by_the_decks(run_dir):
+    states = os.path.join(run_dir, "states")
+    return os.path.isdir(states) and any(name.endswith(".row") for name in os.listdir(states))
 
 
 def checks(analysis):
@@ -91,7 +123,11 @@ def checks(analysis):
         "<h^3/2> / (3 pi/(z Phi kappa^3/2))": spread(s.metrics["h32"] / s.metrics["h32_identity"] for s in states),
         "dump overlap vs positions, max |dh|/a": spread(s.metrics["overlap_mismatch"] for s in states),
         "contacts of pushed rattlers": spread(c for s in states for c in s.rattler_contacts),
+        "moduli: conjugate-gradient |residual|/|rhs|": spread(s.value("moduli_residual") for s in states),
     }
+    missing = float(sum(1 for s in states if not np.isfinite(s.value("B"))))
+    if missing:
+        result["states without moduli (dataset exported before them, count)"] = (missing, missing)
     flags = [s.row["equilibrated"] for s in states if "equilibrated" in s.row]
     if flags:
         unconverged = float(sum(1 for f in flags if f != 1))
@@ -117,4 +153,16 @@ def energy_rows(analysis):
         if balances:
             rows.append((series, len(balances), {k: sample_average([b[k] for b in balances])
                                                  for k in balances[0]}))
+    return rows
+
+
+def moduli_rows(analysis):
+    """Per series: its initial states' B, G, BV, GV (mean, std over samples) and the ratios B/BV, G/GV."""
+    rows = []
+    for series in analysis.series_names():
+        initial = [sample["up"][0] for sample in analysis.samples_of(series) if sample["up"]]
+        values = {name: sample_average([s.value(name) for s in initial]) for name in MODULI_COLUMNS}
+        values["B/BV"] = sample_average([s.value("B") / s.value("BV") for s in initial])
+        values["G/GV"] = sample_average([s.value("G") / s.value("GV") for s in initial])
+        rows.append((series, len(initial), float(np.mean([s.row["P"] for s in initial])), values))
     return rows

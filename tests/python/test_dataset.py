@@ -12,7 +12,7 @@ import pytest
 
 from analysis import AnalysisError, analyse, curves, runner
 from analysis.analyse import analyse_runs, compact_path
-from analysis.dataset import JOB_COLUMNS, export, main
+from analysis.dataset import JOB_COLUMNS, MODULI_COLUMNS, export, main
 from analysis.figures import FORCE_BINS
 from analysis.readers import read_summary
 from analysis.report import landmark_lines
@@ -55,7 +55,10 @@ def test_dataset_analysis_equals_the_analysis_of_the_dumps(both_analyses):
     run, dataset = both_analyses
     assert all(s.compact for s in dataset.states) and not any(s.compact for s in run.states)
     for mine, theirs in zip(run.states, dataset.states):
-        assert mine.row == theirs.row
+        # the export adds the moduli to the dataset's summary.tsv (doc/moduli.md), to 10 digits
+        assert {k: v for k, v in theirs.row.items() if k not in MODULI_COLUMNS} == mine.row
+        for name in MODULI_COLUMNS:
+            assert theirs.row[name] == pytest.approx(mine.metrics[name], rel=1e-9)
         np.testing.assert_equal(theirs.metrics, mine.metrics)
         for name in ("pair_r", "pair_g", "z_one", "z_two", "rattler_contacts"):
             np.testing.assert_array_equal(getattr(theirs, name), getattr(mine, name), err_msg=name)
@@ -97,8 +100,11 @@ def test_second_export_replaces_rows(tmp_path, fixture_run):
     assert [r["state"][:2] for r in table(os.path.join(dest, "summary.tsv"))] == ["A0"] * 5
     assert export([fixture_run], dest) == (15, 5)
     assert export([fixture_run], dest) == (15, 15)
-    with open(os.path.join(fixture_run, "summary.tsv")) as run, open(os.path.join(dest, "summary.tsv")) as mine:
-        assert mine.read() == run.read()
+    # the run's rows as written, and the moduli columns the export adds (doc/moduli.md)
+    mine = table(os.path.join(dest, "summary.tsv"))
+    assert [{k: v for k, v in row.items() if k not in MODULI_COLUMNS} for row in mine] == \
+        table(os.path.join(fixture_run, "summary.tsv"))
+    assert all(float(row["B"]) > 0 for row in mine)
     later = tmp_path / "later"    # the A0 job again, finished later with other numbers
     shutil.copytree(fixture_run, later)
     text = (later / "summary.tsv").read_text().splitlines()

@@ -2,10 +2,14 @@
 derived here, the contact displacements against physics.md's formula, the reduced sparse solution against a
 dense pseudo-inverse on every degree of freedom (disordered packings with rattlers, a collinear two-contact
 grain, a one-contact grain, frictionless contacts), invariance under a rigid rotation and under replication."""
+import csv
+import os
+import shutil
+
 import numpy as np
 import pytest
 
-from analysis import moduli
+from analysis import moduli, runner
 from analysis.readers import read_summary
 from analysis.state import Contacts, Grains, Material, load_state, replicate
 from conftest import fcc_positions
@@ -273,3 +277,55 @@ def test_a_replicated_state_has_the_same_moduli(fixture_run):
     assert_same_stiffness(big.affine, small.affine, rel=1e-12)
     # one held translation in all instead of one per copy
     assert big.indeterminacy == 8 * small.indeterminacy - 7 * 3
+
+
+# ---------------------------------------------------------------- in the analysis
+
+def deck_run(tmp_path, fixture_run):
+    """The fixture run as the decks leave one: a row file per state, which the drivers rebuild
+    summary.tsv from."""
+    run = tmp_path / "run"
+    shutil.copytree(fixture_run, run)
+    lines = (run / "summary.tsv").read_text().splitlines()
+    state = lines[0].split("\t").index("state")
+    for line in lines[1:]:
+        (run / "states" / (line.split("\t")[state] + ".row")).write_text(line + "\n")
+    return str(run)
+
+
+def test_the_analysis_writes_the_moduli_into_the_summary_of_a_deck_run(tmp_path, fixture_run):
+    from analysis.cli import main
+    run = deck_run(tmp_path, fixture_run)
+    before = (tmp_path / "run" / "summary.tsv").read_text()
+    assert main([run, "--out", str(tmp_path / "out"), "--only", "fig14_moduli_pressure"]) == 0
+    summary = read_summary(run)
+    with open(tmp_path / "out" / "states.csv", newline="") as handle:
+        states = {row["state"]: row for row in csv.DictReader(handle)}
+    assert len(summary) == len(states) == 15
+    for row in summary:
+        for name in ("B", "G", "BV", "GV"):
+            assert row[name] == pytest.approx(float(states[row["state"]][name]), rel=1e-7)    # 8 digits there
+        assert 0 < row["G"] < row["GV"] and 0 < row["B"] <= row["BV"]
+        assert row["phi"] == pytest.approx(float(states[row["state"]]["summary_phi"]))    # the rest as written
+    assert (tmp_path / "run" / "summary.tsv").read_text().startswith(before.splitlines()[0] + "\tB\tG\tBV\tGV\n")
+    # the drivers' reader takes the table with the new columns (it selects by name)
+    assert len(runner.read_summary(os.path.join(run, "summary.tsv"))) == 15
+    # a second analysis replaces the columns, it does not add them again
+    assert main([run, "--out", str(tmp_path / "out"), "--only", "fig14_moduli_pressure"]) == 0
+    assert (tmp_path / "run" / "summary.tsv").read_text().splitlines()[0].count("\tB\t") == 1
+
+
+def test_the_analysis_does_not_write_a_summary_that_is_the_record(analysed_fixture, fixture_run):
+    """The fixture (no row files) and reference datasets keep their summary.tsv as it is."""
+    header = open(os.path.join(fixture_run, "summary.tsv")).readline().split("\t")
+    assert "B" not in header
+    with open(os.path.join(analysed_fixture, "states.csv"), newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert all(float(row["G"]) > 0 for row in rows)
+    frictionless = [row for row in rows if row["series"] == "A0"]
+    # A0 is cycled with mu = 0: no tangential stiffness, a much smaller G (near isostatic); A's assembled
+    # state, made frictionless too, is cycled with mu = 0.3 and takes K_T = alpha_T K_N
+    assert max(float(r["G"]) / float(r["GV"]) for r in frictionless) < 0.4 < min(
+        float(r["G"]) / float(r["GV"]) for r in rows if r["series"] == "A")
+    report = open(os.path.join(analysed_fixture, "report.md")).read()
+    assert "## Elastic moduli (paper III)" in report and "fig16_shear_indeterminacy" in report
