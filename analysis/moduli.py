@@ -331,7 +331,8 @@ def anisotropy(c):
     """|C - C_iso| / |C_iso|, C_iso the isotropic tensor of the same B and G (its orthogonal projection
     on the isotropic tensors), Mandel norms: 0 for an isotropic C."""
     iso = isotropic_stiffness(bulk_modulus(c), shear_modulus(c))
-    return float(np.linalg.norm(mandel(c - iso)) / np.linalg.norm(mandel(iso)))
+    scale = np.linalg.norm(mandel(iso))
+    return float(np.linalg.norm(mandel(c - iso)) / scale) if scale > 0 else float("nan")    # no stiffness
 
 
 # ---------------------------------------------------------------- the analysis' per-state values
