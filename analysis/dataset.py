@@ -10,6 +10,7 @@ one export at a time.
 """
 import argparse
 import csv
+import json
 import os
 import platform
 import socket
@@ -23,14 +24,17 @@ from .analyse import (compact_path, frictional_samples, make_gap_grid, predictio
 from .runner import root_dir, stem_key
 
 MODULI_COLUMNS = ("B", "G", "BV", "GV")     # summary.tsv columns the analysis adds (doc/moduli.md)
-JOB_COLUMNS = ["series", "sample", "states", "steps", "wall_s", "commit", "host", "cpu", "exported"]
+JOB_COLUMNS = ["series", "sample", "states", "steps", "wall_s", "commit", "host", "cpu", "exported", "command"]
+TABLE_BEGIN = "<!-- jobs table: python3 -m analysis.dataset jobs DEST writes what follows -->"
+TABLE_END = "<!-- end of the jobs table -->"
 
 
-def export(run_dirs, dest, series=None, seed=1):
-    """Writes the states of `run_dirs` (those of `series` only, if given) into the dataset `dest`;
-    returns (states exported, rows of dest's summary.tsv that they replaced)."""
+def export(run_dirs, dest, series=None, seed=1, jobs=None):
+    """Writes the states of `run_dirs` (those of `series` and of `jobs`, names like 'A-2', only, if
+    given) into the dataset `dest`; returns (states exported, rows of dest's summary.tsv that they
+    replaced)."""
     _refuse_own_run(run_dirs, dest)
-    rows = _selected_rows(run_dirs, series)
+    rows = _selected_rows(run_dirs, series, jobs)
     os.makedirs(os.path.join(dest, "states"), exist_ok=True)
     typed = [(run_dir, row) for run_dir, row, _ in rows]
     references = prediction_references(typed)
@@ -44,7 +48,7 @@ def export(run_dirs, dest, series=None, seed=1):
     # the tables last: a row never names a state file not yet written
     header, kept, replaced = _merged_summary(dest, rows)
     write_table(os.path.join(dest, "summary.tsv"), header, kept)
-    jobs = {(text["series"], text["sample"]) for _, _, text in rows}
+    jobs = {(text["series"], text["sample"]): run_dir for run_dir, _, text in rows}
     _write_jobs(dest, kept, jobs)
     return len(rows), replaced
 
@@ -60,15 +64,18 @@ def _refuse_own_run(run_dirs, dest):
             raise AnalysisError(f"{dest}: the dataset must not be the run directory itself")
 
 
-def _selected_rows(run_dirs, series):
+def _selected_rows(run_dirs, series, jobs=None):
     """(run_dir, typed row, row as written) of every state to export."""
+    def wanted(text):
+        return (not series or text["series"] in series) and (not jobs or f"{text['series']}-{text['sample']}" in jobs)
     rows = []
     for run_dir in run_dirs:
         typed = [row for _, row in summary_rows([run_dir])]
         _, texts = read_table(os.path.join(run_dir, "summary.tsv"))
-        rows += [(run_dir, row, text) for row, text in zip(typed, texts) if not series or row["series"] in series]
+        rows += [(run_dir, row, text) for row, text in zip(typed, texts) if wanted(text)]
     if not rows:
-        raise AnalysisError(f"{', '.join(run_dirs)}: no state of series {' '.join(series)}")
+        raise AnalysisError(f"{', '.join(run_dirs)}: no state of series {' '.join(series or ['(any)'])} "
+                            f"and jobs {' '.join(jobs or ['(any)'])}")
     return rows
 
 
@@ -86,18 +93,74 @@ def _merged_summary(dest, rows):
 
 
 def _write_jobs(dest, summary, jobs):
-    """jobs.tsv: the rows of `jobs` (series, sample) made again from dest's summary, the others kept."""
+    """jobs.tsv: the rows of `jobs` {(series, sample): run directory} made again from dest's summary
+    and the run's record, the others kept."""
     path = os.path.join(dest, "jobs.tsv")
     _, known = read_table(path)
     table = {(row["series"], row["sample"]): row for row in known}
-    provenance = {"commit": git_commit(), "host": socket.gethostname(), "cpu": cpu_model(),
-                  "exported": time.strftime("%Y-%m-%d")}
-    for series, sample in jobs:
+    machine = {"host": socket.gethostname(), "cpu": cpu_model(), "exported": time.strftime("%Y-%m-%d")}
+    for (series, sample), run_dir in jobs.items():
         states = [row for row in summary if (row["series"], row["sample"]) == (series, sample)]
-        table[(series, sample)] = dict(provenance, series=series, sample=sample, states=str(len(states)),
-                                       steps=_total(states, "steps"), wall_s=_total(states, "wall_s"))
+        table[(series, sample)] = dict(machine, **run_provenance(run_dir, f"{series}-{sample}"), series=series,
+                                       sample=sample, states=str(len(states)), steps=_total(states, "steps"),
+                                       wall_s=_total(states, "wall_s"))
     ordered = sorted(table.values(), key=lambda row: (row["series"], int(row["sample"])))
     write_table(path, JOB_COLUMNS, ordered)
+
+
+def run_provenance(run_dir, job):
+    """The commit(s) and driver command(s) that ran `job`, from run_dir/run.json (analysis/runrecord.py):
+    every recorded invocation that listed the job, oldest first. A run directory without a record
+    (made before run.json existed) gives this checkout's commit and no command."""
+    try:
+        with open(os.path.join(run_dir, "run.json")) as handle:
+            history = json.load(handle).get("history", [])
+    except (OSError, ValueError):
+        return {"commit": git_commit(), "command": ""}
+    runs = [entry for entry in history if job in entry.get("jobs", [])]
+    unique = lambda values: list(dict.fromkeys(v for v in values if v))
+    return {"commit": ", ".join(unique(entry.get("commit", "") for entry in runs)) or git_commit(),
+            "command": "; then ".join(unique(entry.get("command", "") for entry in runs))}
+
+
+def jobs_table(dest):
+    """The Markdown table of dest/jobs.tsv (job, states, steps, wall time, commit, command)."""
+    _, jobs = read_table(os.path.join(dest, "jobs.tsv"))
+    _, summary = read_table(os.path.join(dest, "summary.tsv"))
+    lines = ["| job | states | cycle complete | steps | wall (s) | commit | host, exported | command |",
+             "|---|---|---|---|---|---|---|---|"]
+    for job in jobs:
+        states = [row for row in summary if (row["series"], row["sample"]) == (job["series"], job["sample"])]
+        command = job.get("command", "nan")
+        command = f"`{command}`" if command not in ("", "nan") else "(not recorded)"
+        lines.append(f"| {job['series']}-{job['sample']} | {job['states']} | {cycle_complete(states)} | "
+                     f"{int(float(job['steps'])):,} | {float(job['wall_s']):.0f} | {job['commit']} | "
+                     f"{job['host']}, {job['exported']} | {command} |")
+    return "\n".join(lines)
+
+
+def cycle_complete(states):
+    """'yes' when a job's states (summary rows in state order) end back at the start pressure on the
+    way down, else the leg and pressure of its last state."""
+    if not states:
+        return "no state"
+    first, last = states[0], states[-1]
+    if last["leg"] == "down" and abs(float(last["P"]) / float(first["P"]) - 1.0) < 1e-6:
+        return "yes"
+    return f"no: last {last['leg']} at {float(last['P']):.3g} Pa"
+
+
+def write_jobs_table(dest):
+    """Replaces the text between TABLE_BEGIN and TABLE_END of dest/README.md by jobs_table(dest)."""
+    path = os.path.join(dest, "README.md")
+    with open(path) as handle:
+        text = handle.read()
+    if TABLE_BEGIN not in text or TABLE_END not in text:
+        raise AnalysisError(f"{path}: no jobs table markers (a line '{TABLE_BEGIN}' and a line '{TABLE_END}')")
+    head, rest = text.split(TABLE_BEGIN, 1)
+    _, tail = rest.split(TABLE_END, 1)
+    with open(path, "w") as handle:
+        handle.write(f"{head}{TABLE_BEGIN}\n{jobs_table(dest)}\n{TABLE_END}{tail}")
 
 
 def _total(rows, column):
@@ -156,15 +219,24 @@ def parse(argv):
     export_command.add_argument("runs", nargs="+", metavar="RUN_DIR")
     export_command.add_argument("dest", metavar="DEST")
     export_command.add_argument("--series", nargs="+", metavar="NAME", help="export only these series")
+    export_command.add_argument("--jobs", nargs="+", metavar="JOB", help="export only these jobs (e.g. A-2 C-2)")
     export_command.add_argument("--seed", type=int, default=1,
                                 help="seed of the rattler pushing directions (the analysis' --seed, default 1)")
+    jobs_command = commands.add_parser("jobs", help="write the jobs table of DEST/README.md from DEST/jobs.tsv",
+                                       description="Replaces the table between the jobs-table markers of "
+                                       "DEST/README.md by the rows of DEST/jobs.tsv.")
+    jobs_command.add_argument("dest", metavar="DEST")
     return parser.parse_args(argv)
 
 
 def main(argv=None):
     args = parse(sys.argv[1:] if argv is None else argv)
     try:
-        count, replaced = export(args.runs, args.dest, args.series, args.seed)
+        if args.command == "jobs":
+            write_jobs_table(args.dest)
+            print(f"dataset: {os.path.join(args.dest, 'README.md')}: jobs table written")
+            return 0
+        count, replaced = export(args.runs, args.dest, args.series, args.seed, args.jobs)
     except AnalysisError as error:
         print(f"dataset: error: {error}", file=sys.stderr)
         return 2

@@ -12,7 +12,8 @@ import pytest
 
 from analysis import AnalysisError, analyse, curves, runner
 from analysis.analyse import analyse_runs, compact_path
-from analysis.dataset import JOB_COLUMNS, MODULI_COLUMNS, export, main
+from analysis.dataset import (JOB_COLUMNS, MODULI_COLUMNS, TABLE_BEGIN, TABLE_END, cycle_complete, export,
+                              jobs_table, main, run_provenance)
 from analysis.figures import FORCE_BINS
 from analysis.readers import read_summary
 from analysis.report import landmark_lines
@@ -226,3 +227,42 @@ def test_campaign_budget_at_4000_beads(tmp_path, fixture_run, monkeypatch):
     campaign = 70 * sizes[True] + 530 * sizes[False]
     print(f"campaign: {campaign / 1e6:.1f} MB")
     assert sizes[False] < 20000 and sizes[True] < 110000 and campaign < 20e6
+
+
+def test_a_run_record_gives_each_job_the_commit_and_command_that_ran_it(tmp_path, fixture_run):
+    import json
+    run = tmp_path / "run"
+    shutil.copytree(fixture_run, run)
+    history = [{"command": "./isopack study --series A --assemble-only", "commit": "aaaaaaa", "jobs": ["A-1", "A-2"]},
+               {"command": "./isopack study --series A A0", "commit": "bbbbbbb", "jobs": ["A-1", "A-2", "A0-1"]}]
+    (run / "run.json").write_text(json.dumps({"history": history}))
+    assert run_provenance(str(run), "A0-1") == {"commit": "bbbbbbb", "command": "./isopack study --series A A0"}
+    assert run_provenance(str(run), "A-2") == {
+        "commit": "aaaaaaa, bbbbbbb", "command": "./isopack study --series A --assemble-only; then ./isopack study "
+                                                 "--series A A0"}
+    dest = str(tmp_path / "dest")
+    export([str(run)], dest, jobs=["A0-1"])
+    rows = table(os.path.join(dest, "jobs.tsv"))
+    assert [(r["series"], r["sample"], r["commit"], r["command"]) for r in rows] == [
+        ("A0", "1", "bbbbbbb", "./isopack study --series A A0")]
+    with pytest.raises(AnalysisError, match="no state of series .* and jobs B-1"):
+        export([str(run)], dest, jobs=["B-1"])
+
+
+def test_the_jobs_table_is_written_between_its_markers(tmp_path, exported):
+    dest = tmp_path / "dest"
+    shutil.copytree(exported, dest)
+    (dest / "README.md").write_text(f"# title\n\n{TABLE_BEGIN}\nold rows\n{TABLE_END}\n\nnotes\n")
+    assert main(["jobs", str(dest)]) == 0
+    text = (dest / "README.md").read_text()
+    assert "old rows" not in text and text.endswith(f"{TABLE_END}\n\nnotes\n")
+    assert "| A0-1 | 5 | yes | 0 |" in text and "| A-2 | 5 | yes |" in text
+    (dest / "README.md").write_text("# no markers\n")
+    assert main(["jobs", str(dest)]) == 2
+
+
+def test_a_cycle_is_complete_when_it_is_back_at_its_start_pressure():
+    up = [{"leg": "assemble", "P": "1e4"}, {"leg": "up", "P": "31622.7766"}]
+    assert cycle_complete(up) == "no: last up at 3.16e+04 Pa"
+    assert cycle_complete(up + [{"leg": "down", "P": "10000.0000001"}]) == "yes"
+    assert cycle_complete([]) == "no state"
