@@ -1,7 +1,7 @@
 """Post-processing of IsoPack runs: paper II's quantities, tables, figures and a report.
 
 Reads what the decks write (doc/data-formats.md) and recomputes every quantity of
-../shared/docs/physics.md section 3 from the grain and contact dumps. See doc/analysis.md.
+doc/model.md section 6 from the grain and contact dumps. See doc/analysis.md.
 """
 
 

@@ -1,4 +1,4 @@
-"""Quantities of one equilibrated state (physics.md section 3), recomputed from the dumps."""
+"""Quantities of one equilibrated state (doc/model.md section 6), recomputed from the dumps."""
 import numpy as np
 
 FORCE_TOLERANCE = 1e-4    # epsilon_F = 1e-4 P a^2: force-carrying contacts have N above it
@@ -65,7 +65,7 @@ def force_moments(carrying, stiffness_ratio):
 
 
 def elastic_energy_per_grain(grains, contacts, stiffness_ratio):
-    """w = (1/n) sum of (2/5) N h + |T|^2 / (2 K_T), K_T = alpha_T (3/2) N / h (physics.md section 1)."""
+    """w = (1/n) sum of (2/5) N h + |T|^2 / (2 K_T), K_T = alpha_T (3/2) N / h (doc/model.md section 3)."""
     loaded = (contacts.overlap > 0) & (contacts.normal_force > 0)
     normal, overlap = contacts.normal_force[loaded], contacts.overlap[loaded]
     tangential_stiffness = stiffness_ratio * 1.5 * normal / overlap
@@ -93,7 +93,7 @@ def overlap_mismatch(grains, contacts):
 
 
 def state_metrics(grains, contacts, material, pressure=None, threshold=None):
-    """Every scalar of physics.md section 3 for one state, and the checks of eqs. (7) and (12).
+    """Every scalar of doc/model.md section 6 for one state, and the checks of eqs. (7) and (12).
     `pressure` is the imposed P (the virial pressure when None); `threshold` defaults to epsilon_F."""
     diameter = grains.mean_diameter
     measured_pressure = virial_pressure(grains, contacts)

@@ -3,7 +3,7 @@ Agnolin & Roux, PRE 76, 061304, 2007), doc/moduli.md.
 
 Degrees of freedom: the translation u and rotation theta of every grain with a contact, and the six
 homogeneous strains of the periodic cell (Voigt order xx yy zz yz xz xy, engineering shears). The
-displacement of the contact point of i relative to j (physics.md section 1, lever arms l = R - h/2) is
+displacement of the contact point of i relative to j (doc/model.md section 2, lever arms l = R - h/2) is
 
     delta = eps r + u_i - u_j + l_i n x theta_i + l_j n x theta_j,        r = x_i - x_j, n = r/|r|,
 

@@ -1,4 +1,4 @@
-"""Paper II's reported values (Agnolin & Roux, PRE 76, 061303; physics.md section 4), in one place."""
+"""Paper II's reported values (Agnolin & Roux, PRE 76, 061303; doc/model.md section 7), in one place."""
 
 # Table I: initial states. Each entry: (value, one standard deviation or None when not given).
 TABLE_I = {

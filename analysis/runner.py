@@ -24,7 +24,7 @@ from . import deckvars, runrecord
 SUMMARY_COLUMNS = ("series sample leg P kappa phi z zstar x0 Z2 M1 M2 wtilde meanN steps wall_s equilibrated "
                    "state Z53 Z53t sliding P_eq7 E nu mu diameter density broken_steps").split()
 
-# Table I: protocol of each assembled state and its pressure (physics.md section 4).
+# Table I: protocol of each assembled state and its pressure (doc/model.md section 7).
 PROTOCOL_PRESSURE = {"A": 1e4, "B": 1e3, "C": 1e4, "D": 1e3}
 
 STEM = re.compile(r"^(?P<series>.+)-(?P<sample>\d+)-(?P<index>\d+)-(?P<leg>assemble|up|down)$")
@@ -419,7 +419,7 @@ def cycle_pressures(p0, pmax):
 
 # ---------------------------------------------------------------- comparison with paper II
 
-# Table I (physics.md section 4) and section III B, for the printed comparison; analysis/reference.py
+# Table I (doc/model.md section 7) and section III B, for the printed comparison; analysis/reference.py
 # holds the same numbers for the analysis package.
 PAPER_TABLE_I = {
     "A": {"phi": 0.6370, "zstar": 6.074, "x0": 0.013, "Z2": 1.53, "M1": 0.0, "M2": 0.0},

@@ -1,4 +1,4 @@
-// Equations of motion of the sides of a stress-controlled periodic cell (physics.md section 2),
+// Equations of motion of the sides of a stress-controlled periodic cell (doc/model.md section 4),
 // used by fix press/quasistatic (doc/fix_press_quasistatic.md). Pure and header-only.
 //
 // Along each axis alpha the strain rate e_alpha (extension positive; stresses compression positive)

@@ -134,7 +134,7 @@ std::vector<isopack::ContactSample> ComputePacking::selected_contacts(std::vecto
   return samples;
 }
 
-// Stage 0: eps_F = 1e-4 P a^2 (physics.md section 2), P measured from the contacts and velocities
+// Stage 0: eps_F = 1e-4 P a^2 (doc/model.md section 6), P measured from the contacts and velocities
 // unless given; or the absolute threshold.
 double ComputePacking::force_threshold(const std::vector<int> &record_index)
 {

@@ -1,4 +1,4 @@
-// The contact law of Agnolin & Roux (paper II, eqs. 1-4; ../shared/docs/physics.md section 1):
+// The contact law of Agnolin & Roux (paper II, eqs. 1-4; doc/model.md sections 2-3):
 // Hertz normal force, normal viscous damping at a fixed fraction of critical, the tangent Mindlin
 // stiffness with scale-down on unloading, objectivity and Coulomb friction.
 //
@@ -23,7 +23,7 @@ inline double dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline Vec cross(Vec a, Vec b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 inline double norm(Vec a) { return std::sqrt(dot(a, a)); }
 
-// Material of one pair of types, already mixed (physics.md section 1).
+// Material of one pair of types, already mixed (doc/model.md section 2).
 struct ContactCoefficients {
   double effective_modulus;          // E*: 1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j
   double effective_shear_modulus;    // G*: 1/G* = 2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j
@@ -86,7 +86,7 @@ struct Grain {
 };
 
 // Kinematics of a touching pair. delta = x_i - x_j (minimum image), distance = |delta| < R_i + R_j,
-// affine_velocity = L delta, the relative velocity the cell's deformation imposes (physics.md section 1).
+// affine_velocity = L delta, the relative velocity the cell's deformation imposes (doc/model.md section 2).
 // The contact point lies in the middle of the overlap, so a rigid motion of the pair gives v_rel = 0.
 inline ContactState contact_state(Vec delta, double distance, const Grain &grain_i, const Grain &grain_j,
                                   Vec affine_velocity)
@@ -180,7 +180,7 @@ inline GrainLoads grain_loads(const ContactState &state, const ContactForce &for
           -state.lever_i * normal_cross_tangential, -state.lever_j * normal_cross_tangential};
 }
 
-// One update of a contact (physics.md section 1, stages 1-4). With advance == false (LAMMPS's set-up
+// One update of a contact (doc/model.md section 3, stages 1-4). With advance == false (LAMMPS's set-up
 // force evaluation) the history is left as it is and the force is that of the stored state.
 inline ContactForce evaluate_contact(const ContactCoefficients &coeff, const LawOptions &options,
                                      const ContactState &state, double dt, TangentialHistory &history,

@@ -1,4 +1,4 @@
-// The equilibrium test of Agnolin & Roux, paper II section III A (physics.md section 2): a packing
+// The equilibrium test of Agnolin & Roux, paper II section III A (doc/model.md section 5): a packing
 // under prescribed diagonal stresses Sigma_alpha is in equilibrium when, all at once,
 //   - every force coordinate on every grain is below eps_F = tol_F P a^2,
 //   - every moment coordinate on every grain is below eps_F a,
@@ -75,7 +75,7 @@ inline EquilibriumReport assess_equilibrium(const PackingMeasurement &m, const E
   return report;
 }
 
-// Free spin (physics.md section 2, "A trap"): a rattler keeps the spin it had in the gas forever,
+// Free spin (doc/model.md section 5): a rattler keeps the spin it had in the gas forever,
 // since nothing exerts a torque on it, and so does a grain spinning about its contact normals, or
 // any grain of a frictionless packing. When the force, moment and stress criteria hold and the
 // translational kinetic energy alone meets the energy criterion, every remaining spin meets a

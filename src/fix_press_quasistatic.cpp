@@ -436,8 +436,8 @@ void FixPressQuasistatic::check_finite()
 /* ----------------------------------------------------------------------
    At set-up, with gran/hertz/mindlin: the time step against the contacts. Two limits, both
    errors (a run beyond them blows up, and would end in "Lost atoms"):
-   - the duration of a binary contact at the imposed pressure, 1.2 kappa^-1/2 tau (physics.md
-     section 2): dt at most half of it (the decks' dtfrac is in (0, 0.5]);
+   - the duration of a binary contact at the imposed pressure, 1.2 kappa^-1/2 tau (doc/model.md
+     section 4): dt at most half of it (the decks' dtfrac is in (0, 0.5]);
    - the stiffest contact present: the explicit step of a damped oscillator of frequency
      omega = sqrt(K_N/m*) is stable only for dt < 2 (sqrt(1 + zeta^2) - zeta) / omega.
 ------------------------------------------------------------------------- */

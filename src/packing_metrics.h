@@ -1,4 +1,4 @@
-// Measurements on a granular packing (../shared/docs/physics.md section 3; paper II eqs. 7, 11-13):
+// Measurements on a granular packing (doc/model.md section 6; paper II eqs. 7, 11-13):
 // solid fraction, coordination numbers, rattlers, force moments Z(2), Z(5/3), Z~(5/3), friction
 // mobilisation M1, M2, elastic energy, and the pressure predicted by eq. (7).
 //
@@ -27,7 +27,7 @@ struct ContactSample {
   bool sliding;
 };
 
-// Force-carrying: the elastic normal force exceeds the threshold (physics.md section 3).
+// Force-carrying: the elastic normal force exceeds the threshold (doc/model.md section 6).
 inline bool force_carrying(const ContactSample &contact, double threshold)
 {
   return contact.normal_force > threshold;
@@ -244,7 +244,7 @@ inline PackingMetrics measure_packing(const std::vector<GrainSample> &grains, co
   return packing_metrics(sums, moments, mobilisation, cell_volume, threshold);
 }
 
-// Default threshold of physics.md section 2: eps_F = 1e-4 P a^2.
+// Default threshold of doc/model.md section 6: eps_F = 1e-4 P a^2.
 inline double default_force_threshold(double pressure, double mean_diameter)
 {
   return pressure > 0.0 ? 1e-4 * pressure * mean_diameter * mean_diameter : 0.0;

@@ -267,7 +267,7 @@ void PairGranHertzMindlin::reset_dt()
 }
 
 // Velocity gradient of the cell, L = (dh/dt) h^-1 (upper triangular, Voigt order of domain->h),
-// so that the affine relative velocity of two grains is L r (physics.md section 1).
+// so that the affine relative velocity of two grains is L r (doc/model.md section 2).
 void PairGranHertzMindlin::affine_gradient(double *gradient) const
 {
   for (int k = 0; k < 6; k++) gradient[k] = 0.0;

@@ -6,7 +6,7 @@
   bench_pair.py gaps DATA           the pairs LAMMPS's list holds (gap below the skin of run_pair.lmp):
                                     the share that touch and that gran/hertz/mindlin's near pairs keep
 
-Equivalences (physics.md section 1, identical glass beads):
+Equivalences (doc/model.md section 3, identical glass beads):
   gran/hertz/mindlin : E nu mu zeta, damping force 2 zeta sqrt(m* K_N) v_n, K_N = 2 E* sqrt(R* h).
   granular tsuji     : damping force alpha(e) sqrt(m* N/h) v_n = alpha(e) sqrt(2/3) sqrt(m* K_N) v_n, so
                        alpha(e) = 2 zeta sqrt(3/2); e solves LAMMPS's polynomial alpha(e).

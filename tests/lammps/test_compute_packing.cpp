@@ -22,7 +22,7 @@ using isopack_test::LammpsSession;
 
 namespace {
 
-// glass (physics.md section 4)
+// glass (doc/model.md section 1)
 constexpr double YOUNGS = 70e9, POISSON = 0.3, FRICTION = 0.3, DIAMETER = 1e-3, DENSITY = 2500.0;
 const double REDUCED_MODULUS = YOUNGS / (1.0 - POISSON * POISSON);
 const double E_STAR = REDUCED_MODULUS / 2.0;
@@ -153,8 +153,8 @@ TEST(ComputePacking, RattlerInOctahedralHole)
 }
 
 // Three isolated pairs along x with overlaps h_k; bead i of pair k moves at u_k along y, nothing
-// integrates, so after `run 1` each contact holds its first increment T = -K_T u_k dt (physics.md
-// section 1, stage 3) capped at mu N: normal and tangential forces are known exactly.
+// integrates, so after `run 1` each contact holds its first increment T = -K_T u_k dt (doc/model.md
+// section 3, stage 3) capped at mu N: normal and tangential forces are known exactly.
 struct HandBuilt {
   static constexpr int pairs = 3;
   double overlap[pairs] = {1e-3 * DIAMETER, 2e-3 * DIAMETER, 4e-3 * DIAMETER};
@@ -271,7 +271,7 @@ TEST(ComputePacking, DisorderedPackingIdentities)
   const std::string data = isopack_test::temp_path("random.data");
   write_random_data(s, data, 150, 0.595, 2024);
   relax_disordered(s, data, "on", 8000);
-  // equilibrated: kinetic energy per grain below 1e-7 P a^3 (physics.md section 2)
+  // equilibrated: kinetic energy per grain below 1e-7 P a^3 (doc/model.md section 5)
   const double pressure = s.equal("press");
   ASSERT_LT(s.equal("ke") / 150.0, 1e-7 * pressure * std::pow(DIAMETER, 3));
   s.command("compute f all reduce max fx fy fz");

@@ -20,7 +20,7 @@ using isopack_test::LammpsSession;
 
 namespace {
 
-// glass (physics.md section 4)
+// glass (doc/model.md section 1)
 constexpr double YOUNGS = 70e9, POISSON = 0.3, DIAMETER = 1e-3, DENSITY = 2500.0;
 const double PLANE_MODULUS = YOUNGS / (1.0 - POISSON * POISSON);
 const double MASS = DENSITY * M_PI * DIAMETER * DIAMETER * DIAMETER / 6.0;
@@ -66,7 +66,7 @@ double fcc_distance(double pressure)
   return d;
 }
 
-// contact duration ~ 1.2 kappa^-1/2 tau (physics.md section 2)
+// contact duration ~ 1.2 kappa^-1/2 tau (doc/model.md section 4)
 double contact_time(double pressure)
 {
   const double kappa = std::pow(PLANE_MODULUS / pressure, 2.0 / 3.0);
@@ -402,7 +402,7 @@ TEST(PressQuasistatic, DisorderedPackingsReachEquilibriumAtTenKilopascals)
   if (nprocs > 1) GTEST_SKIP() << "run on 1 rank only, to keep the suite short";
   const std::string data = isopack_test::temp_path("gas.data");
   write_gas(data, 150, 0.3, 2024);
-  // expected ranges (physics.md section 4): frictionless near random close packing (A: 0.637),
+  // expected ranges (doc/model.md section 7): frictionless near random close packing (A: 0.637),
   // mu = 0.3 by direct compression loose (D: 0.592 at 1 kPa; 0.576 measured with LAMMPS's styles)
   struct Case {
     double mu, phi_low, phi_high;

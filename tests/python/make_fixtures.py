@@ -102,7 +102,7 @@ def contacts_of(reduced, side, rng, friction):
 
 
 def summary_values(pairs, normal_force, tangential, h, sliding, side, pressure):
-    """This script's own evaluation of the summary.tsv columns (physics.md section 3)."""
+    """This script's own evaluation of the summary.tsv columns (doc/model.md section 6)."""
     threshold = 1e-4 * pressure * DIAMETER ** 2
     keep = normal_force > threshold
     normal, t_size = normal_force[keep], np.linalg.norm(tangential[keep], axis=1)

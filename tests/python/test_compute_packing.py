@@ -1,5 +1,5 @@
 """The Python metrics equal `compute packing` on the same equilibrated state: two independent
-implementations of physics.md section 3 (a disagreement is a bug in one of them).
+implementations of doc/model.md section 6 (a disagreement is a bug in one of them).
 
 Needs the project's LAMMPS (ISOPACK_LMP, set by ./isopack test or `eval "$(./isopack env)"`) with the
 plugin's pair gran/hertz/mindlin and compute packing; skipped, with the reason, otherwise. The state is

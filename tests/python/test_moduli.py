@@ -1,5 +1,5 @@
 """Stiffness-matrix moduli (analysis/moduli.py, doc/moduli.md): Hertz crystals against their affine moduli
-derived here, the contact displacements against physics.md's formula, the reduced sparse solution against a
+derived here, the contact displacements against doc/model.md section 2, the reduced sparse solution against a
 dense pseudo-inverse on every degree of freedom (disordered packings with rattlers, a collinear two-contact
 grain, a one-contact grain, frictionless contacts), invariance under a rigid rotation and under replication."""
 import csv
@@ -19,7 +19,7 @@ DIAMETER = 1e-3
 
 
 def hertz_force(overlap):
-    """N = (E~ sqrt(a) / 3) h^(3/2) for equal beads of diameter a (physics.md section 1)."""
+    """N = (E~ sqrt(a) / 3) h^(3/2) for equal beads of diameter a (doc/model.md section 3)."""
     return GLASS.plane_modulus * np.sqrt(DIAMETER) / 3.0 * overlap ** 1.5
 
 
@@ -122,7 +122,7 @@ def random_motion(network, rng):
 
 
 def contact_displacements(network, strain, translation, rotation):
-    """physics.md section 1: delta = eps r + u_i - u_j - (l_i theta_i + l_j theta_j) x n."""
+    """doc/model.md section 2: delta = eps r + u_i - u_j - (l_i theta_i + l_j theta_j) x n."""
     tensor = np.zeros((3, 3))
     for k, (a, b) in enumerate(moduli.VOIGT):
         tensor[a, b] = tensor[b, a] = strain[k] if a == b else strain[k] / 2

@@ -1,4 +1,4 @@
-// The pure contact law against closed forms and an independent integration (physics.md section 1).
+// The pure contact law against closed forms and an independent integration (doc/model.md section 3).
 #include "contact_law.h"
 
 #include <cmath>

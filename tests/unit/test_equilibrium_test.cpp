@@ -122,7 +122,7 @@ TEST(EquilibriumTest, FreeSpinIsReleasedOnlyWhenItIsTheLastObstacle)
 {
   const EquilibriumTolerances tol;
   auto spinning = at_rest();
-  spinning.kinetic_energy_per_grain = 4e-6 * ENERGY_UNIT;    // the trap of physics.md: rattler spin
+  spinning.kinetic_energy_per_grain = 4e-6 * ENERGY_UNIT;    // free spin (doc/model.md section 5): rattler spin
   const auto report = assess_equilibrium(spinning, tol);
   ASSERT_FALSE(report.energy_ok);
   EXPECT_TRUE(release_free_spin(report, 5e-8, tol));
