@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <functional>
 #include <gtest/gtest.h>
+#include <vector>
 
 using namespace isopack_test;
 
@@ -440,36 +441,130 @@ TEST_F(PairGranHertzMindlin, ReissuedPairStyleStartsFromTheDefaults)
   EXPECT_LT(relative_difference(fresh, reissued), 1e-13);
 }
 
-// LAMMPS's trap (lammps-notes.md, upstream #3022): a plain write_restart right after a run re-inits
-// and moves the atoms, then copies the history again from the neighbour list. Not seen here with
-// this LAMMPS (also at 2 ranks, with grains crossing boundaries and ranks): the history survives,
-// in memory and in the file. Kept as a check that it stays so; the decks use the safe form anyway.
-TEST_F(PairGranHertzMindlin, PlainWriteRestartAfterARunKeepsTheHistory)
+// Issue 16, item 5: "run 500 then a plain write_restart f, read it and continue" was reported to lose
+// most tangential history (the LAMMPS trap of lammps-notes.md, upstream #3022). Not reproduced with
+// this LAMMPS and plugin, at 1 and 2 ranks, in any of the forms a user writes (doc/pair_gran_hertz_mindlin.md,
+// "Restart"): each is checked here against the uninterrupted run, in memory and from the file, read
+// as it is, with pair_style and pair_coeff given again, and after `clear` in the same instance.
+// tests/python/test_restart_history.py runs the reported recipe itself in new LAMMPS processes.
+namespace {
+
+struct RestartForm {
+  std::string name;
+  std::string uninterrupted;    // the commands after the start, without writing
+  std::string written;          // the same, writing the restart file FILE
+  std::string file_suffix;      // what LAMMPS appends to FILE (the restart command adds the step)
+};
+
+std::string replace_all(std::string text, const std::string &from, const std::string &to)
 {
-  const std::string restart = temp_path("plain.restart");
-  // a drift of the whole packing (no change of its contacts): grains cross the periodic boundaries,
-  // so that write_restart's re-init wraps them and makes the ghosts again in another order
-  const std::string start = packing_setup(data) + pair_commands(0.3, 0.0) +
-      "velocity all set 5 3 1 sum yes\nfix integrate all nve/sphere\nrun 230\n";
-  std::map<long, Vec3> continuous, written, restarted;
+  for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+// A frictional packing with every contact loaded tangentially, drifting (without a change of its
+// contacts) so that grains cross the periodic and rank boundaries: write_restart's re-init wraps
+// them and makes the ghosts again in another order.
+std::string agitated_start(const std::string &data, const std::string &cell_fix)
+{
+  return packing_setup(data) + pair_commands(0.3, 0.0) + "velocity all set 5 3 1 sum yes\n" +
+      "fix integrate all nve/sphere\n" + cell_fix + "run 230\n";
+}
+
+const char RESTARTED_SETUP[] = "neighbor 1e-5 bin\nneigh_modify delay 0 every 1 check yes\ncomm_modify vel yes\n"
+                               "fix integrate all nve/sphere\n";
+
+}    // namespace
+
+TEST_F(PairGranHertzMindlin, EveryRestartFormKeepsTheHistory)
+{
+  const std::vector<RestartForm> forms = {
+      {"plain write_restart after a run", "run 200\n", "run 200\nwrite_restart FILE\n", ""},
+      {"write_restart after run N post no", "run 200 post no\n", "run 200 post no\nwrite_restart FILE\n", ""},
+      {"safe form", "run 200\n", "run 200\nrun 0 post no\nwrite_restart FILE noinit\n", ""},
+      {"restart command", "run 200\n", "restart 430 FILE\nrun 200\nrestart 0\n", ".430"},
+      {"write_restart after a minimize", "run 200\nmin_modify dmax 1e-7\nminimize 0 0 20 20\n",
+       "run 200\nmin_modify dmax 1e-7\nminimize 0 0 20 20\nwrite_restart FILE\n", ""},
+  };
+  const std::string start = agitated_start(data, "");
+  const std::string reissued = pair_commands(0.3, 0.0);
+  for (const auto &form : forms) {
+    const std::string restart = temp_path("form.restart");
+    std::map<long, Vec3> uninterrupted, in_memory, as_read, pair_given_again, after_clear;
+    {
+      LammpsSession session;
+      session.commands(start + form.uninterrupted + "run 200\n");
+      uninterrupted = session.gather_vec3("f");
+    }
+    {
+      LammpsSession session;
+      session.commands(start + replace_all(form.written, "FILE", restart) + "run 200\n");
+      in_memory = session.gather_vec3("f");
+    }
+    const std::string read = "read_restart " + restart + form.file_suffix + "\n";
+    {
+      LammpsSession session;
+      session.commands(read + RESTARTED_SETUP + "run 200\n");
+      as_read = session.gather_vec3("f");
+    }
+    {
+      LammpsSession session;
+      session.commands(read + reissued + RESTARTED_SETUP + "run 200\n");
+      pair_given_again = session.gather_vec3("f");
+    }
+    {
+      LammpsSession session;
+      session.commands(start + replace_all(form.written, "FILE", restart) + "clear\n");
+      session.load_plugin();
+      session.commands(read + RESTARTED_SETUP + "run 200\n");
+      after_clear = session.gather_vec3("f");
+    }
+    EXPECT_LT(relative_difference(uninterrupted, in_memory), 1e-10) << form.name << ": in memory";
+    EXPECT_LT(relative_difference(uninterrupted, as_read), 1e-10) << form.name << ": from the file";
+    EXPECT_LT(relative_difference(uninterrupted, pair_given_again), 1e-10)
+        << form.name << ": from the file, pair_style and pair_coeff given again";
+    EXPECT_LT(relative_difference(uninterrupted, after_clear), 1e-10) << form.name << ": after clear";
+  }
+  // the comparison sees a lost history: a data file keeps none
+  const std::string state = temp_path("state.data");
+  std::map<long, Vec3> uninterrupted, without_history;
   {
     LammpsSession session;
-    session.commands(start + "run 200\n");
-    continuous = session.gather_vec3("f");
+    session.commands(start + "run 200\nrun 200\n");
+    uninterrupted = session.gather_vec3("f");
   }
   {
     LammpsSession session;
-    session.commands(start + "write_restart " + restart + "\nrun 200\n");
-    written = session.gather_vec3("f");
+    session.commands(start + "run 200\nwrite_data " + state + "\n");
+  }
+  LammpsSession session;
+  session.commands("units si\natom_style sphere\natom_modify map array\ncomm_modify vel yes\nread_data " + state +
+                   "\n" + reissued + "timestep 2e-8\n" + RESTARTED_SETUP + "run 200\n");
+  without_history = session.gather_vec3("f");
+  EXPECT_GT(relative_difference(uninterrupted, without_history), 1e-3) << "a lost history must show";
+}
+
+// The same under fix press/quasistatic, whose cell state is in the restart file too.
+TEST_F(PairGranHertzMindlin, PlainRestartUnderTheCellFixKeepsTheHistory)
+{
+  const std::string cell = "fix cell all press/quasistatic iso 1e5\n";
+  const std::string start = agitated_start(data, cell);
+  const std::string restart = temp_path("cell.restart");
+  std::map<long, Vec3> uninterrupted, restarted;
+  {
+    LammpsSession session;
+    session.commands(start + "run 200\nrun 200\n");
+    uninterrupted = session.gather_vec3("f");
   }
   {
     LammpsSession session;
-    session.commands("read_restart " + restart + "\nneighbor 1e-5 bin\nneigh_modify delay 0 every 1 check yes\n"
-                     "comm_modify vel yes\nfix integrate all nve/sphere\nrun 200\n");
-    restarted = session.gather_vec3("f");
+    session.commands(start + "run 200\nwrite_restart " + restart + "\n");
   }
-  EXPECT_LT(relative_difference(continuous, written), 1e-10) << "in memory";
-  EXPECT_LT(relative_difference(continuous, restarted), 1e-10) << "in the file";
+  LammpsSession session;
+  session.commands("read_restart " + restart + "\n" + RESTARTED_SETUP + cell + "run 200\n");
+  restarted = session.gather_vec3("f");
+  EXPECT_LT(relative_difference(uninterrupted, restarted), 1e-10);
 }
 
 // Coefficients read from a restart file are checked as pair_coeff's are: a NaN nu passed before.
