@@ -132,22 +132,69 @@ class Progress:
             self.say(job, describe_thermo(values))
 
 
+def launcher_lines(text, limit=40):
+    """The distinct lines of a launcher's error output, in order: mpirun and srun repeat their
+    messages once per rank, with a "[host:pid] " prefix that differs, between banners of dashes."""
+    seen, kept = set(), []
+    for line in text.splitlines():
+        line = re.sub(r"^\[[^\]\s]*:\d+\]\s*", "", line.strip())
+        if not line or set(line) <= set("-*= ") or line in seen:
+            continue
+        seen.add(line)
+        kept.append(line)
+    if len(kept) > limit:
+        kept = kept[:limit - 1] + [f"... ({len(kept) - limit + 1} more lines)"]
+    return kept
+
+
 def run_deck(deck, variables, log_path, job_name, progress, ranks=1, decks=None):
-    """Runs one deck to its end; raises RunError with LAMMPS's ERROR line if it fails."""
+    """Runs one deck to its end; raises RunError with LAMMPS's ERROR line if it fails, else (the
+    launcher failed before LAMMPS could say anything: srun without PMI, a missing mpirun) with the
+    launcher's error output, which is also kept next to the log as <log>.stderr."""
     command = deck_command(deck, variables, log_path, ranks, decks)
     errors = []
-    last = []    # the last lines of the output: what a launcher (mpirun, srun) said when it failed
-    with subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1) as proc:
+    last = []    # the last lines of the screen output
+    stderr = []
+
+    def drain(stream):
+        for line in stream:
+            stderr.append(line)
+            if line.startswith("ERROR"):
+                errors.append(line.strip())
+            if line.startswith(("ERROR", "WARNING")):
+                progress.line(job_name, line)
+
+    with subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, bufsize=1) as proc:
+        reader = threading.Thread(target=drain, args=(proc.stderr,), daemon=True)
+        reader.start()
         for line in proc.stdout:
             if line.startswith("ERROR"):
                 errors.append(line.strip())
             last = (last + [line.rstrip()])[-5:]
             progress.line(job_name, line)
         proc.wait()
-    if proc.returncode != 0:
-        message = errors[-1] if errors else f"exit status {proc.returncode}" + \
-            ("; its last output: " + " | ".join(line for line in last if line) if any(last) else "")
-        raise RunError(f"{job_name}: {deck} failed: {message} (log: {log_path}; command: {shlex.join(command)})")
+        reader.join()
+    if proc.returncode == 0:
+        return
+    where = f"log: {log_path}"
+    if stderr:
+        stderr_path = os.path.splitext(log_path)[0] + ".stderr"
+        try:
+            with open(stderr_path, "w") as handle:
+                handle.write("".join(stderr))
+            where += f"; error output: {stderr_path}"
+        except OSError:
+            pass
+    if errors:
+        message = errors[-1]
+    else:
+        message = f"exit status {proc.returncode}"
+        said = launcher_lines("".join(stderr))
+        if said:
+            message += "; the launcher's error output: " + " | ".join(said)
+        elif any(last):
+            message += "; its last output: " + " | ".join(line for line in last if line)
+    raise RunError(f"{job_name}: {deck} failed: {message} ({where}; command: {shlex.join(command)})")
 
 
 # ---------------------------------------------------------------- summary.tsv

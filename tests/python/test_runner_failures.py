@@ -1,5 +1,6 @@
 """A deck that fails without an ERROR line of LAMMPS (the launcher failed: srun without PMI, a
-missing mpirun) is reported with the launcher's own last output, not only its exit status."""
+missing mpirun) is reported with the launcher's own error output, not only its exit status; the
+whole of it is kept next to the log. The real launchers on a real Slurm: test_slurm_cluster.py."""
 import os
 import stat
 
@@ -7,15 +8,62 @@ import pytest
 
 from analysis import runner
 
+# What `srun --exclusive --ntasks 2 lmp` printed on stderr inside a Slurm 22.05 allocation (Debian 12,
+# Open MPI 4.1.4 without Slurm's PMI), shortened: the same banner once per rank, "[host:pid]" prefixes.
+RANK_BANNER = """--------------------------------------------------------------------------
+The application appears to have been direct launched using "srun",
+but OMPI was not built with SLURM's PMI support and therefore cannot
+execute. There are several options for building PMI support under
 
-def test_a_failing_launcher_is_shown(tmp_path, monkeypatch):
+Please configure as appropriate and try again.
+--------------------------------------------------------------------------
+*** An error occurred in MPI_Init
+[vm:{pid}] Local abort before MPI_INIT completed completed successfully, but am not able to aggregate error messages, and not able to guarantee that all other processes were killed!
+"""
+SRUN_WITHOUT_PMI = ("[vm:23641] OPAL ERROR: Unreachable in file ext3x_client.c at line 112\n"
+                    "[vm:23640] OPAL ERROR: Unreachable in file ext3x_client.c at line 112\n" +
+                    RANK_BANNER.format(pid=23640) + RANK_BANNER.format(pid=23641) +
+                    "srun: error: vm: tasks 0-1: Exited with exit code 1\n")
+
+
+def failing_launcher(tmp_path, monkeypatch, stderr_text, stdout_text=""):
+    (tmp_path / "stderr.txt").write_text(stderr_text)
+    (tmp_path / "stdout.txt").write_text(stdout_text)
     launcher = tmp_path / "launcher"
-    launcher.write_text("#!/bin/sh\necho \"OMPI was not built with SLURM's PMI support\" >&2\nexit 1\n")
+    launcher.write_text(f"#!/bin/sh\ncat {tmp_path / 'stdout.txt'}\ncat {tmp_path / 'stderr.txt'} >&2\nexit 1\n")
     launcher.chmod(launcher.stat().st_mode | stat.S_IEXEC)
     monkeypatch.setenv("MPI_LAUNCHER", f"{launcher} --ntasks")
     monkeypatch.setenv("ISOPACK_LMP", "/bin/true")
+    log = os.path.join(tmp_path, "A-1-assemble-1.log")
     with pytest.raises(runner.RunError) as failure:
-        runner.run_deck("assemble.lmp", {}, os.path.join(tmp_path, "x.log"), "A-1", runner.Progress(quiet_thermo=True),
-                        ranks=2)
-    message = str(failure.value)
-    assert "assemble.lmp failed: exit status 1; its last output: OMPI was not built with SLURM's PMI support" in message
+        runner.run_deck("assemble.lmp", {}, log, "A-1", runner.Progress(quiet_thermo=True), ranks=2)
+    return str(failure.value), log
+
+
+def test_a_failing_launcher_is_shown(tmp_path, monkeypatch):
+    message, _ = failing_launcher(tmp_path, monkeypatch, "OMPI was not built with SLURM's PMI support\n")
+    assert "assemble.lmp failed: exit status 1; the launcher's error output: OMPI was not built with SLURM's PMI " \
+           "support" in message
+
+
+def test_srun_without_pmi_is_shown_once_with_its_last_word(tmp_path, monkeypatch):
+    message, log = failing_launcher(tmp_path, monkeypatch, SRUN_WITHOUT_PMI)
+    assert "but OMPI was not built with SLURM's PMI support and therefore cannot" in message
+    assert message.count("OMPI was not built") == 1 and message.count("OPAL ERROR") == 1    # once, not per rank
+    assert "srun: error: vm: tasks 0-1: Exited with exit code 1" in message
+    assert "-----" not in message and "[vm:" not in message
+    stderr_file = log[:-len(".log")] + ".stderr"
+    assert f"error output: {stderr_file}" in message
+    with open(stderr_file) as handle:
+        assert handle.read() == SRUN_WITHOUT_PMI
+
+
+def test_lammps_own_error_line_comes_first(tmp_path, monkeypatch):
+    message, _ = failing_launcher(tmp_path, monkeypatch, "MPI_ABORT was invoked on rank 0\n",
+                                  "ERROR: Unrecognized pair style 'gran/hertz/mindlin' (src/force.cpp:275)\n")
+    assert "assemble.lmp failed: ERROR: Unrecognized pair style 'gran/hertz/mindlin'" in message
+
+
+def test_a_silent_failure_shows_the_last_screen_lines(tmp_path, monkeypatch):
+    message, _ = failing_launcher(tmp_path, monkeypatch, "", "launcher: no such host\n")
+    assert "exit status 1; its last output: launcher: no such host" in message
