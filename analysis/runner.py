@@ -59,6 +59,9 @@ def mpi_prefix(ranks):
     extra = ["--allow-run-as-root"] if os.geteuid() == 0 else []
     if ranks > (os.cpu_count() or 1) and not os.environ.get("SLURM_JOB_ID"):
         extra.append("--oversubscribe")
+    # Open MPI binds each mpirun's ranks to cores from core 0 on: samples run at once (--jobs) would
+    # all share the first cores of the node. Leave the placement to the kernel.
+    extra += ["--bind-to", "none"]
     return ["mpirun", "-np", str(ranks)] + extra + ["-x", "LAMMPS_PLUGIN_PATH", "-x", "LD_LIBRARY_PATH"]
 
 

@@ -67,3 +67,11 @@ def test_lammps_own_error_line_comes_first(tmp_path, monkeypatch):
 def test_a_silent_failure_shows_the_last_screen_lines(tmp_path, monkeypatch):
     message, _ = failing_launcher(tmp_path, monkeypatch, "", "launcher: no such host\n")
     assert "exit status 1; its last output: launcher: no such host" in message
+
+
+def test_samples_run_at_once_are_not_bound_to_the_same_cores(monkeypatch):
+    monkeypatch.delenv("MPI_LAUNCHER", raising=False)
+    command = runner.mpi_prefix(2)
+    assert command[:3] == ["mpirun", "-np", "2"]
+    assert command[command.index("--bind-to") + 1] == "none"
+    assert runner.mpi_prefix(1) == []
