@@ -20,6 +20,8 @@ def parse(argv):
     parser.add_argument("--series", nargs="+", default=["A", "D"], choices=["A", "B", "C", "D", "A0"])
     parser.add_argument("--pmax", type=float, default=1e8, help="top of the cycle, Pa (default 1e8)")
     parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="samples run at once")
+    parser.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
+                        help="a deck variable for every job (doc/study.md), e.g. --var relax fire")
     parser.add_argument("--quiet", action="store_true", help="report states only, not every progress line")
     return runner.parse_driver_arguments(parser, argv)
 
@@ -37,7 +39,8 @@ def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     args = parse(argv)
     jobs = demo_jobs(args.series, args.n, args.pmax)
-    common = {"thermo_every": 20000}
+    common = dict(args.var)
+    common.setdefault("thermo_every", 20000)
     # a run directory that holds another run (other beads, series parameters, code) stops here
     if runner.refused("demo", args.out, jobs, common, args.allow_changed_code, "./isopack demo"):
         return 2

@@ -13,6 +13,7 @@
 #include "compute_packing.h"
 #include "compute_structure_factor.h"
 #include "fix_press_quasistatic.h"
+#include "fix_relax_quasistatic.h"
 #include "pair_gran_hertz_mindlin.h"
 
 #include <vector>
@@ -62,6 +63,8 @@ std::vector<StyleEntry> isopack_styles()
        (void *) &create_style<Compute, ComputeStructureFactor>},
       {"fix", "press/quasistatic", "stress-controlled periodic cell with the equilibrium test of Agnolin & Roux",
        (void *) &create_style<Fix, FixPressQuasistatic>},
+      {"fix", "relax/quasistatic", "relaxation schemes for the grains' motion relative to the cell: paper, drag, fire, cundall",
+       (void *) &create_style<Fix, FixRelaxQuasistatic>},
       {"command", "check_variables", "checks the -var variables of a deck against lammps-inputs/variables.tsv",
        (void *) &create_command},
   };

@@ -10,6 +10,7 @@ namespace {
 
 const char *const ISOPACK_STYLES[][2] = {{"pair", "gran/hertz/mindlin"},
                                          {"fix", "press/quasistatic"},
+                                         {"fix", "relax/quasistatic"},
                                          {"compute", "packing"},
                                          {"compute", "contact/local"},
                                          {"compute", "structure/factor"},

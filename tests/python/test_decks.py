@@ -214,6 +214,12 @@ def test_unconverged_state_is_recorded_as_such(assembled, tmp_path):
     ("cycle.lmp", {"series": "A", "P0": 1e4, "Pmax": 1e3, "start": "STATE"}, "Pmax (1000.0) must be >= P0"),
     ("cycle.lmp", {"series": "A", "P0": 1e4, "start": "STATE", "imax": 1e-3},
      "cycle.lmp: unknown variable 'imax' (-var imax 0.001); it is a variable of assemble.lmp, not of this deck"),
+    ("assemble.lmp", {"protocol": "A", "relax": "viscous"},
+     "assemble.lmp: relax must be one of paper, drag, fire, cundall (got 'viscous')"),
+    ("cycle.lmp", {"series": "A", "P0": 1e4, "start": "STATE", "relax_dtmax": 0.5},
+     "cycle.lmp: relax_dtmax must be a number >= 1 (got '0.5')"),
+    ("cycle.lmp", {"series": "A", "P0": 1e4, "start": "STATE", "relax_when": "jammed"},
+     "cycle.lmp: relax_when must be one of always, stress, auto (got 'jammed')"),
 ])
 def test_wrong_variables_stop_with_a_message(assembled, tmp_path, deck_name, variables, message):
     variables = dict(variables, dir=str(tmp_path))
@@ -223,6 +229,52 @@ def test_wrong_variables_stop_with_a_message(assembled, tmp_path, deck_name, var
     assert status != 0
     assert "ERROR: " in output and message in output, output
     assert not os.path.exists(os.path.join(str(tmp_path), "summary.tsv"))
+
+
+def test_relax_paper_is_the_run_without_a_scheme(assembled, tmp_path):
+    """-var relax paper (the default), whatever the other scheme parameters, gives bit for bit the states
+    of a run that does not name it: fix relax paper is never called (and is bit for bit the run without
+    the fix: tests/lammps, PaperIsBitForBitTheRunWithoutTheFix)."""
+    dumps = {}
+    for label, extra in (("default", {}), ("paper", {"relax": "paper", "relax_rate": 3})):
+        run_dir = str(tmp_path / label)
+        status, output = deck("cycle.lmp", os.path.join(run_dir + ".log"), series="A", dir=run_dir,
+                              start=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **CYCLE, **QUICK,
+                              **extra)
+        assert status == 0, output
+        with open(os.path.join(run_dir, "states", "A-1-02-down.grains")) as handle:
+            dumps[label] = handle.read()
+    assert dumps["paper"] == dumps["default"]
+
+
+@pytest.mark.parametrize("relax", [{"relax": "drag"}, {"relax": "fire"}, {"relax": "fire", "relax_dtmax": 3},
+                                   {"relax": "cundall"}, {"relax": "fire", "relax_when": "stress"}])
+def test_every_relaxation_scheme_reaches_the_equilibrium_of_the_cycle(assembled, tmp_path, relax):
+    """Each scheme through the decks (scheme.lmp): a step up and back down, every state in equilibrium
+    (the cell's own test: forces, moments, stress, kinetic energy), near the states of paper."""
+    run_dir = str(tmp_path)
+    status, output = deck("cycle.lmp", os.path.join(run_dir, "cycle.log"), series="A", dir=run_dir,
+                          start=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **CYCLE, **QUICK,
+                          **relax)
+    assert status == 0, output
+    rows = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    assert [r["state"] for r in rows] == ["A-1-00-assemble", "A-1-01-up", "A-1-02-down"]
+    assert all(r["equilibrated"] == 1.0 and r["steps"] < 3000000 for r in rows)
+    assert rows[1]["phi"] > rows[0]["phi"]
+    assert rows[2]["phi"] == pytest.approx(rows[0]["phi"], abs=5e-3)
+
+
+def test_reconstructed_vibration_C_runs_its_flight_without_the_scheme(assembled, tmp_path):
+    """C's dilation and free flight are the protocol's own dynamics: assemble.lmp removes the scheme
+    there (and its gate, which reads fix cell: relax_when auto is stress while assembling) and puts it
+    back for the recompression."""
+    run_dir = str(tmp_path)
+    status, output = deck("assemble.lmp", os.path.join(run_dir, "c.log"), protocol="C", n=N_BEADS, dir=run_dir,
+                          dense=os.path.join(assembled, "states", "A-1-00-assemble.restart"), relax="drag",
+                          **ASSEMBLE)
+    assert status == 0, output
+    (row,) = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    assert row["state"] == "C-1-00-assemble" and row["equilibrated"] == 1.0 and row["M1"] > 0
 
 
 def test_summary_is_rebuilt_from_complete_states_only(assembled, tmp_path):
@@ -297,6 +349,7 @@ def test_decompression_that_broke_the_network_no_longer_does(tmp_path, imax_cont
 @pytest.mark.parametrize("deck_name, name, value", [
     ("assemble.lmp", "zeeta", "0.3"), ("assemble.lmp", "dtfrac", "5"), ("assemble.lmp", "n", "-5"),
     ("assemble.lmp", "seed", "1.5"), ("cycle.lmp", "broken_stress", "2"), ("cycle.lmp", "imax_contract", "-1e-5"),
+    ("cycle.lmp", "relax", "FIRE"), ("assemble.lmp", "relax_cundall", "1"),
 ])
 def test_decks_and_drivers_refuse_a_variable_in_the_same_words(tmp_path, deck_name, name, value, ranks):
     """check_variables (C++, in the decks, on every rank) and analysis.deckvars (the drivers' --var)."""

@@ -47,6 +47,15 @@ def test_demo_refuses_other_beads(tmp_path, capsys):
     assert "A-1: n was 100, now 50" in capsys.readouterr().err
 
 
+def test_demo_passes_its_variables_and_refuses_a_wrong_one(tmp_path, capsys):
+    run_dir = str(tmp_path / "demo")
+    assert demo.main(["--n", "100", "--series", "A", "--out", run_dir, "--var", "relax", "viscous"]) == 2
+    assert "relax must be one of paper, drag, fire, cundall (got 'viscous')" in capsys.readouterr().err
+    assert not os.path.exists(run_dir)
+    args = demo.parse(["--var", "relax", "fire", "--var", "relax_dtmax", "3"])
+    assert args.var == [["relax", "fire"], ["relax_dtmax", "3"]]
+
+
 def test_series_and_samples_of_the_same_study_may_be_added(tmp_path):
     run_dir = str(tmp_path / "R")
     common = {"zeta": "0.3", "thermo_every": 50000}
