@@ -5,6 +5,7 @@
 #include "check_variables.h"
 
 #include "deck_variables.h"
+#include "lammps_compat.h"
 
 #include "comm.h"
 #include "error.h"
@@ -31,8 +32,8 @@ void CheckVariables::command(int narg, char **arg)
     if (!file) message = deck + ": the table of its variables, " + path + ", cannot be read (-var deckdir?)";
     else if (!problem.empty()) message = path + ": " + problem;
     Variable *variables = input->variable;
-    for (int v = 0; v < variables->nvar && message.empty(); v++) {
-      const std::string name = variables->names[v];
+    for (const std::string &name : isopack::lammps_compat::variable_names(*variables)) {
+      if (!message.empty()) break;
       const char *retrieved = variables->retrieve(name.c_str());
       const std::string value = retrieved ? retrieved : "";
       const isopack::DeckVariable *known = nullptr;

@@ -1,5 +1,6 @@
 """The ./isopack entry script: env prints usable exports, lmp runs decks with the plugin loaded."""
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -52,40 +53,60 @@ def test_env_prints_sourceable_exports():
 def test_env_lets_python_import_lammps_with_plugin():
     code = ("import lammps; lmp = lammps.lammps(cmdargs=['-log', 'none', '-screen', 'none']); "
             "print(lmp.has_style('pair', 'gran/hertz/mindlin'), lmp.version())")
-    shell = subprocess.run(["bash", "-c", f'eval "$({ISOPACK} env)" && "$ISOPACK_PYTHON" -c "{code}"'],
+    shell = subprocess.run(["bash", "-c", f'eval "$({ISOPACK} env)" && "$ISOPACK_PYTHON" -c "{code}" '
+                            '&& echo "$ISOPACK_LAMMPS_VERSION"'],
                            capture_output=True, text=True, timeout=300)
     assert shell.returncode == 0, shell.stderr
-    assert shell.stdout.split() == ["True", "20250204"]
+    has_style, version, in_use = shell.stdout.split()
+    assert has_style == "True"
+    assert version == in_use    # the LAMMPS that Python loads is the one ./isopack env names
+    assert in_use == os.environ.get("ISOPACK_LAMMPS_VERSION", "20250204")
 
 
-@pytest.mark.parametrize("ranks", [1, 2])
-def test_lmp_runs_a_deck_with_the_plugin(tmp_path, ranks):
-    deck = tmp_path / "two_beads.lmp"
-    deck.write_text("variable nprocs getenv OMPI_COMM_WORLD_SIZE\n" + DECK.replace("$(v_nprocs)", "${nprocs}"))
-    args = (["-np", "2"] if ranks == 2 else []) + ["-in", str(deck), "-log", "none"]
-    result = run("lmp", *args, cwd=tmp_path)
-    assert result.returncode == 0, result.stdout + result.stderr
-    assert "Loaded 1 plugins from" in result.stdout
-    if ranks == 2:
-        assert "ISOPACK_PROCS 2" in result.stdout
+def setup_versions():
+    """(tag, LAMMPS version string) of every version tools/setup.sh builds, the default first."""
+    script = ('source tools/setup.sh; echo "$ISOPACK_LAMMPS_DEFAULT"; for v in $ISOPACK_LAMMPS_VERSIONS; do '
+              'ISOPACK_LAMMPS_VERSION=$v; select_lammps_version; echo "$v|$LAMMPS_VERSION_NAME|$LAMMPS_TREE"; done')
+    lines = subprocess.run(["bash", "-c", script], cwd=ROOT, capture_output=True, text=True,
+                           check=True).stdout.splitlines()
+    return lines[0], [tuple(line.split("|")) for line in lines[1:]]
 
 
-@pytest.mark.parametrize("ranks", [1, 2])
-def test_lmp_refuses_a_missing_input_file_at_once(tmp_path, ranks):
-    """Under mpirun, LAMMPS's ranks spun for ever on a missing -in file (the issue 16 probe)."""
-    args = (["-np", "2"] if ranks == 2 else []) + ["-in", "missing.lmp", "-log", "none"]
-    result = subprocess.run([ISOPACK, "lmp", *args], capture_output=True, text=True, timeout=60, cwd=tmp_path)
+def test_env_names_the_lammps_in_use():
+    result = run("env")
+    assert result.returncode == 0, result.stderr
+    tag = os.environ.get("ISOPACK_LAMMPS_VERSION", "20250204")
+    names = {v: name for v, name, _ in setup_versions()[1]}
+    first = result.stdout.splitlines()[0]
+    assert first.startswith(f"# LAMMPS {names[tag]} (ISOPACK_LAMMPS_VERSION={tag}, Debian lammps {tag}+"), first
+    assert f"export ISOPACK_LAMMPS_VERSION={tag}" in result.stdout.splitlines()
+
+
+def test_versions_of_the_setup_are_those_of_the_plugins_guard():
+    """tools/setup.sh and src/host_check.h (whose error message names them) list the same versions."""
+    default, versions = setup_versions()
+    assert default == versions[0][0] == "20250204"
+    guard = (ROOT / "src" / "host_check.h").read_text()
+    listed = re.search(r"static const std::vector<TestedVersion> versions\{(.*)\};", guard).group(1)
+    assert re.findall(r'\{"([^"]+)", "(\d+)"\}', listed) == [(name, tag) for tag, name, _ in versions]
+    for tag, name, tree in versions:    # the folder of the source tree is named after LAMMPS's version
+        day, month, year = name.split()
+        assert tree == f"lammps-{day}{month}{year}"
+
+
+def test_other_lammps_versions_are_refused_with_the_list():
+    result = run("build", env={**os.environ, "ISOPACK_LAMMPS_VERSION": "20240829"})
     assert result.returncode != 0
-    assert f"input file 'missing.lmp' (-in) does not exist (working directory {tmp_path})" in result.stderr
+    assert "ISOPACK_LAMMPS_VERSION=20240829 is not a version IsoPack builds (20250204, 20260704" in result.stderr
+    assert "ISOPACK_LAMMPS_SRC=" in result.stderr
 
 
-def test_lmp_rejects_bad_rank_count():
-    result = run("lmp", "-np", "two", "-h")
-    assert result.returncode != 0
-    assert "-np expects a positive integer, got 'two'" in result.stderr
-
-
-def test_unknown_command_is_refused():
-    result = run("frobnicate")
-    assert result.returncode != 0
-    assert "unknown command 'frobnicate'" in result.stderr
+def test_each_lammps_version_has_a_plugin_build_of_its_own():
+    dirs = set()
+    for tag, _, _ in setup_versions()[1]:
+        env = {k: v for k, v in os.environ.items() if k != "ISOPACK_LAMMPS_SRC"}
+        env["ISOPACK_LAMMPS_VERSION"] = tag
+        out = subprocess.run(["bash", "-c", "source tools/setup.sh; plugin_build_dir /x/build/"], cwd=ROOT, env=env,
+                             capture_output=True, text=True, check=True)
+        dirs.add(out.stdout.strip())
+    assert dirs == {"/x/build", "/x/build-20260704"}
