@@ -2,11 +2,13 @@
 # Speed of pair gran/hertz/mindlin against LAMMPS's pair granular (same elastic law) and
 # pair gran/hertz/history, on one dense 4000-bead packing, with 1 and 2 MPI ranks (issue 3).
 # usage: bench/bench_pair.sh [steps per run, default 8000] [repeats, default 3]
-# Environment: ISOPACK_BUILD_DIR (default ./build), BENCH_RANKS (default "1 2"), BENCH_STYLES (default
+# Environment: ISOPACK_LAMMPS_VERSION and ISOPACK_BUILD_DIR (as for ./isopack; default ./build),
+# BENCH_RANKS (default "1 2"), BENCH_PACKING_RANKS (ranks that make the packing, default 2), BENCH_STYLES (default
 # "mindlin granular history hooke_history hooke"; the last two are LAMMPS's cheapest granular styles,
 # a different, linear law, timed as reference points).
-# The packing is made once and cached in $ISOPACK_BUILD_DIR/bench-pair/packing.data; logs of the
-# timed runs go to $ISOPACK_BUILD_DIR/bench-pair/logs/. Prints ns per atom-step and the ratios.
+# The packing is made once and cached in $ISOPACK_BUILD_DIR/bench-pair/packing.data (the same for every
+# LAMMPS version); logs of the timed runs go to $ISOPACK_BUILD_DIR/bench-pair/logs-<LAMMPS version>/.
+# Prints ns per atom-step and the ratios.
 set -euo pipefail
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 ROOT=$(cd "$HERE/.." && pwd)
@@ -19,6 +21,7 @@ DECKS=$HERE/pair
 PYTHON=/usr/bin/python3
 
 eval "$("$ROOT/isopack" env)"
+LOGS=$OUT/logs-${ISOPACK_LAMMPS_VERSION:-own}
 mpi=(mpirun -x LAMMPS_PLUGIN_PATH -x LD_LIBRARY_PATH)
 [ "$(id -u)" -eq 0 ] && mpi+=(--allow-run-as-root)
 lmp_np() {    # lmp_np N ARGS...
@@ -27,10 +30,10 @@ lmp_np() {    # lmp_np N ARGS...
   if [ "$np" -eq 1 ]; then "$ISOPACK_LMP" "$@"; else "${mpi[@]}" -np "$np" "$ISOPACK_LMP" "$@"; fi
 }
 
-mkdir -p "$OUT/logs"
+mkdir -p "$LOGS"
 if [ ! -f "$OUT/packing.data" ]; then
   echo "making the packing (once, a few minutes): $OUT/packing.data"
-  (cd "$OUT" && lmp_np 2 -in "$DECKS/make_packing.lmp" -var out packing.data.tmp -log make_packing.log \
+  (cd "$OUT" && lmp_np "${BENCH_PACKING_RANKS:-2}" -in "$DECKS/make_packing.lmp" -var out packing.data.tmp -log make_packing.log \
     -screen none)
   mv "$OUT/packing.data.tmp" "$OUT/packing.data"
 fi
@@ -45,18 +48,19 @@ echo "ours: E = ${coeff[youngs]} nu = ${coeff[poisson]} mu = ${coeff[mu]} zeta =
   "gran/hertz/history: kn = ${coeff[kn]} kt = ${coeff[kt]} gamman = ${coeff[gamman]} gammat = 0;" \
   "references gran/hooke(/history): kn = ${coeff[kn_linear]} kt = ${coeff[kt_linear]} gamman = ${coeff[gamman_linear]}"
 
-rm -f "$OUT"/logs/*.log
+rm -f "$LOGS"/*.log
 vars=(-var data "$OUT/packing.data" -var steps "$STEPS")
 for name in youngs poisson mu zeta restitution kn kt gamman kn_linear kt_linear gamman_linear; do vars+=(-var "$name" "${coeff[$name]}"); done
+echo "LAMMPS $("$ISOPACK_LMP" -h | sed -n 's/^Large-scale .* Simulator - //p' | head -n1), logs in $LOGS"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 for repeat in $(seq 1 "$REPEATS"); do
   for np in $RANKS; do
     # Styles interleaved, so that a burst of load from elsewhere hits all of them alike.
     for style in ${BENCH_STYLES:-mindlin granular history hooke_history hooke}; do
       (cd "$OUT" && lmp_np "$np" -in "$DECKS/run_pair.lmp" "${vars[@]}" -var style_file "$DECKS/style_$style.lmp" \
-        -log "logs/${style}_np${np}_r${repeat}.log" -screen none)
+        -log "$LOGS/${style}_np${np}_r${repeat}.log" -screen none)
     done
   done
 done
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
-"$PYTHON" "$DECKS/bench_pair.py" table "$OUT/logs"
+"$PYTHON" "$DECKS/bench_pair.py" table "$LOGS"
