@@ -20,6 +20,7 @@
 #   UP       states up (and as many down) in the cycles (default 3)
 #   LMP      the LAMMPS command with the plugin (default: ./isopack lmp); one process at a time
 #   VARS     more -var arguments for every run (e.g. "-var maxsteps 1000000")
+#   TABLE_ONLY=1  run nothing: the tables of what WORKDIR holds for these SCHEMES
 # Runs that are complete are not run again (the decks resume): delete WORKDIR/<scheme>/ to redo.
 # LAMMPS logs: WORKDIR/logs/<scheme>-<part>-<time>.log (timer breakdowns per state).
 set -euo pipefail
@@ -57,6 +58,7 @@ scheme_vars() {
 reference=${SCHEMES%% *}
 reference=${reference%%:*}
 for spec in $SCHEMES; do
+  [ -n "${TABLE_ONLY:-}" ] && break
   name=${spec%%:*}
   # shellcheck disable=SC2046,SC2086
   set -- $(scheme_vars "$spec") ${VARS:-}
@@ -121,9 +123,9 @@ for part in ("A", "Acycle", "D", "Dcycle"):
         pressure = next(t[state]["P"] for t in tables.values() if state in t)
         print(f"| {state} | {float(pressure):.4g} | " + " | ".join(cells) + " |")
     ref_total = totals[names[0]][0]
-    print("| all | | " + " | ".join(f"{totals[name][0]} | {totals[name][1]:.1f} | "
-                                    + (f"{totals[name][0] / ref_total:.2f}" if ref_total else "")
-                                    for name in names) + " |")
+    print("| all | | " + " | ".join((f"{totals[name][0]} | {totals[name][1]:.1f} | "
+                                     + (f"{totals[name][0] / ref_total:.2f}" if ref_total else ""))
+                                    if tables[name] else " | | " for name in names) + " |")
     print(f"\n{part}, {n} beads: Phi, z*, x0 per state")
     print("| state | " + " | ".join(f"{name} Phi | z* | x0" for name in names) + " |")
     print("|---|" + "---|---|---|" * len(names))

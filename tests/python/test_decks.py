@@ -247,7 +247,7 @@ def test_relax_paper_is_the_run_without_a_scheme(assembled, tmp_path):
     assert dumps["paper"] == dumps["default"]
 
 
-@pytest.mark.parametrize("relax", [{"relax": "drag"}, {"relax": "fire"}, {"relax": "fire", "relax_dtmax": 3},
+@pytest.mark.parametrize("relax", [{"relax": "drag"}, {"relax": "fire"}, {"relax": "fire", "relax_dtmax": 1},
                                    {"relax": "cundall"}, {"relax": "fire", "relax_when": "stress"}])
 def test_every_relaxation_scheme_reaches_the_equilibrium_of_the_cycle(assembled, tmp_path, relax):
     """Each scheme through the decks (scheme.lmp): a step up and back down, every state in equilibrium

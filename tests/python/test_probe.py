@@ -16,7 +16,7 @@ START = os.path.join(runner.root_dir(), "tests", "python", "fixtures", "decompre
                      "D-1-05-down.restart")
 
 
-@pytest.mark.parametrize("relax", [{}, {"relax": "fire", "relax_dtmax": 2}])
+@pytest.mark.parametrize("relax", [{}, {"relax": "fire"}])
 def test_probes_agree_with_the_stiffness_matrix(tmp_path, relax):
     """Also with FIRE for the fixed-cell relaxations (relax fire: the deck's scheme instead of fix
     viscous; measured 2x fewer steps, the same moduli within 0.25 %)."""
