@@ -1,0 +1,193 @@
+"""Does a relaxation scheme change the states? (issue 13, item 6; doc/validation.md, "Relaxation schemes").
+
+    python3 -m analysis.compare REF RUN [RUN ...] [--scale RUN ...] [--series A D ...] [--states]
+
+REF and every RUN are run directories of the same study (same beads, seeds, series) made with
+different deck variables, e.g. `./isopack study ... --var relax fire`. State by state (series, index
+and leg, over the samples both hold) the mean of Φ, z*, x0, Z(2), M1, M2 in RUN minus that in REF,
+against the combined standard error of the two means, sqrt(sd_ref²/n_ref + sd_run²/n_run), and ΔΦ
+over the cycle (the last state of the cycle minus the assembled one, per sample). A difference is
+`noise` when within 2 combined standard errors. The `--scale` runs are REF's own dynamics changed in
+a way the paper holds immaterial (ζ 0.7 → 0.3, halved caps): a RUN's difference is `within scale`
+when no larger than the largest |difference| of a scale run at that state. A scheme passes when its
+differences are both (issue 13). With many states some 5 % exceed 2 standard errors by chance; the
+summary prints that expectation next to the count.
+"""
+import argparse
+import math
+import os
+import re
+import sys
+
+import numpy as np
+
+from .readers import read_summary
+
+QUANTITIES = ("phi", "zstar", "x0", "Z2", "M1", "M2")
+DIGITS = {"phi": 5, "zstar": 3, "x0": 4, "Z2": 3, "M1": 4, "M2": 4, "dphi": 6, "steps": 0}
+STATE_NAME = re.compile(r"^(?P<series>[^-]+)-(?P<sample>\d+)-(?P<index>\d+)-(?P<leg>\w+)$")
+CHANCE = 0.0455    # P(|z| > 2) for a normal variable
+
+
+def state_key(name):
+    """'A-3-05-up' -> ('A', '05-up'): the same state of every sample."""
+    match = STATE_NAME.match(name)
+    if not match:
+        raise ValueError(f"state name '{name}' is not SERIES-SAMPLE-INDEX-LEG")
+    return match["series"], f"{match['index']}-{match['leg']}"
+
+
+def cycle_change(rows):
+    """ΔΦ over the cycle per (series, sample): last state minus the assembled one (complete cycles only:
+    the last state's pressure equals the first's)."""
+    by_job = {}
+    for row in rows:
+        by_job.setdefault((row["series"], row["sample"]), []).append(row)
+    change = {}
+    for job, states in by_job.items():
+        states.sort(key=lambda r: state_key(r["state"])[1])
+        first, last = states[0], states[-1]
+        if len(states) > 2 and last["leg"] == "down" and math.isclose(first["P"], last["P"], rel_tol=1e-6):
+            change[job] = last["phi"] - first["phi"]
+    return change
+
+
+def values_by_state(run_dir, series=None):
+    """{(series, state): {quantity: {sample: value}}}, with 'dphi' under (series, 'cycle') and the
+    steps of every state."""
+    rows = read_summary(run_dir)
+    table = {}
+    for row in rows:
+        key = state_key(row["state"])
+        if series and key[0] not in series:
+            continue
+        entry = table.setdefault(key, {})
+        for quantity in QUANTITIES + ("steps",):
+            entry.setdefault(quantity, {})[row["sample"]] = row[quantity]
+    for (name, sample), value in cycle_change(rows).items():
+        if not series or name in series:
+            table.setdefault((name, "cycle"), {}).setdefault("dphi", {})[sample] = value
+    return table
+
+
+def mean_and_error(values):
+    """Mean, its standard error (sd / sqrt(n), ddof 1) and n of the finite values."""
+    data = np.asarray([v for v in values if np.isfinite(v)], float)
+    if len(data) == 0:
+        return float("nan"), float("nan"), 0
+    error = float(np.std(data, ddof=1) / np.sqrt(len(data))) if len(data) > 1 else float("nan")
+    return float(np.mean(data)), error, len(data)
+
+
+def difference(reference, other):
+    """(difference of the means, combined standard error, samples) over the samples both hold."""
+    samples = sorted(set(reference) & set(other))
+    if len(samples) < 2:
+        return None
+    ref_mean, ref_error, n = mean_and_error([reference[s] for s in samples])
+    run_mean, run_error, _ = mean_and_error([other[s] for s in samples])
+    return run_mean - ref_mean, math.hypot(ref_error, run_error), n
+
+
+def compare(reference, run, scales=()):
+    """Rows (series, state, quantity, diff, error, n, scale) for every state and quantity both hold;
+    scale is the largest |difference| of the scale runs there (nan without scale runs)."""
+    rows = []
+    for key in sorted(set(reference) & set(run)):
+        for quantity in QUANTITIES + ("dphi",):
+            if quantity not in reference[key] or quantity not in run[key]:
+                continue
+            result = difference(reference[key][quantity], run[key][quantity])
+            if result is None:
+                continue
+            scale_diffs = [difference(reference[key][quantity], s[key][quantity])
+                           for s in scales if key in s and quantity in s[key]]
+            scale = max((abs(d[0]) for d in scale_diffs if d), default=float("nan"))
+            rows.append((*key, quantity, *result, scale))
+    return rows
+
+
+def steps_ratio(reference, run):
+    """Total steps of RUN over those of REF, over the states and samples both hold."""
+    ref_total = run_total = 0.0
+    for key in set(reference) & set(run):
+        for sample in set(reference[key].get("steps", {})) & set(run[key].get("steps", {})):
+            ref_total += reference[key]["steps"][sample]
+            run_total += run[key]["steps"][sample]
+    return run_total / ref_total if ref_total else float("nan")
+
+
+def verdict(diff, error, scale):
+    noise = abs(diff) <= 2.0 * error if np.isfinite(error) and error > 0 else diff == 0.0
+    within = abs(diff) <= scale if np.isfinite(scale) else None
+    return noise, within
+
+
+def summary_lines(name, rows, ratio):
+    lines = [f"{name}: steps {ratio:.3f} of the reference's"]
+    lines.append("| series | quantity | states | beyond 2 SE (chance ≈) | largest |diff|/SE | beyond scale | largest |diff| (scale there) |")
+    lines.append("|---|---|---|---|---|---|---|")
+    groups = {}
+    for series, state, quantity, diff, error, n, scale in rows:
+        groups.setdefault((series, quantity), []).append((state, diff, error, scale))
+    order = {q: k for k, q in enumerate(QUANTITIES + ("dphi",))}
+    for (series, quantity), entries in sorted(groups.items(), key=lambda g: (g[0][0], order[g[0][1]])):
+        noisy = [verdict(d, e, s) for _, d, e, s in entries]
+        beyond_noise = sum(1 for noise, _ in noisy if not noise)
+        beyond_scale = [within for _, within in noisy if within is not None]
+        ratios = [abs(d) / e for _, d, e, _ in entries if np.isfinite(e) and e > 0]
+        worst = max(entries, key=lambda e: abs(e[1]))
+        digits = DIGITS[quantity]
+        scale_text = (f"{sum(1 for w in beyond_scale if not w)}" if beyond_scale else "-")
+        worst_scale = f" ({worst[3]:.{digits}f})" if np.isfinite(worst[3]) else ""
+        lines.append(f"| {series} | {quantity} | {len(entries)} | {beyond_noise} ({CHANCE * len(entries):.1f}) | "
+                     f"{max(ratios, default=float('nan')):.1f} | {scale_text} | "
+                     f"{worst[1]:+.{digits}f} at {worst[0]}{worst_scale} |")
+    return lines
+
+
+def state_lines(rows):
+    lines = ["| series | state | quantity | n | diff | combined SE | scale | noise | within scale |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for series, state, quantity, diff, error, n, scale in rows:
+        digits = DIGITS[quantity]
+        noise, within = verdict(diff, error, scale)
+        lines.append(f"| {series} | {state} | {quantity} | {n} | {diff:+.{digits}f} | {error:.{digits}f} | "
+                     f"{scale:.{digits}f} | {'yes' if noise else 'NO'} | "
+                     f"{'-' if within is None else ('yes' if within else 'NO')} |")
+    return lines
+
+
+def parse(argv):
+    parser = argparse.ArgumentParser(prog="python3 -m analysis.compare", description=__doc__.split("\n\n")[0])
+    parser.add_argument("reference", help="run directory of the reference (relax paper)")
+    parser.add_argument("runs", nargs="+", help="run directories to judge against it")
+    parser.add_argument("--scale", nargs="*", default=[], help="runs of the reference's dynamics changed "
+                        "immaterially (zeta 0.3, halved caps): the scale of an acceptable difference")
+    parser.add_argument("--series", nargs="*", help="only these series")
+    parser.add_argument("--states", action="store_true", help="also every state's row")
+    return parser.parse_args(argv)
+
+
+def main(argv=None):
+    args = parse(argv)
+    for path in [args.reference, *args.runs, *args.scale]:
+        if not os.path.isdir(path):
+            print(f"compare: {path}: not a run directory", file=sys.stderr)
+            return 2
+    reference = values_by_state(args.reference, args.series)
+    scales = [values_by_state(path, args.series) for path in args.scale]
+    for path in args.scale:
+        print("\n".join(summary_lines(f"scale {path}", compare(reference, values_by_state(path, args.series)),
+                                      steps_ratio(reference, values_by_state(path, args.series)))) + "\n")
+    for path in args.runs:
+        run = values_by_state(path, args.series)
+        rows = compare(reference, run, scales)
+        print("\n".join(summary_lines(path, rows, steps_ratio(reference, run))) + "\n")
+        if args.states:
+            print("\n".join(state_lines(rows)) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

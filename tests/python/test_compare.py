@@ -1,0 +1,83 @@
+"""analysis.compare: a shift of the means beyond their standard errors is found, sampling noise is
+not, the scale runs bound what counts as immaterial, and ΔΦ over the cycle is last minus assembled."""
+import os
+
+import numpy as np
+import pytest
+
+from analysis import compare
+
+COLUMNS = ["series", "sample", "leg", "P", "state", "E", "nu", "steps"] + list(compare.QUANTITIES)
+LEGS = [("00", "assemble", 1e4), ("01", "up", 3.16e4), ("02", "down", 1e4)]
+
+
+def write_run(path, phi_of, samples=5):
+    """A run directory whose summary has series A, `samples` samples, one cycle up and down; phi of
+    state k, sample s is phi_of(k, s), every other quantity 1 + phi."""
+    os.makedirs(path)
+    lines = ["\t".join(COLUMNS)]
+    for s in range(1, samples + 1):
+        for k, (index, leg, pressure) in enumerate(LEGS):
+            phi = phi_of(k, s)
+            values = {"series": "A", "sample": s, "leg": leg, "P": pressure, "state": f"A-{s}-{index}-{leg}",
+                      "E": 7e10, "nu": 0.3, "steps": 1000 * (k + 1), "phi": phi}
+            values.update({q: 1.0 + phi for q in compare.QUANTITIES if q != "phi"})
+            lines.append("\t".join(str(values[c]) for c in COLUMNS))
+    with open(os.path.join(path, "summary.tsv"), "w") as handle:
+        handle.write("\n".join(lines) + "\n")
+    return str(path)
+
+
+NOISE = np.array([0.3, -1.1, 0.8, -0.2, 0.2]) * 1e-3    # sd 7.4e-4, SE of a mean 3.3e-4
+
+
+def phi_reference(k, s):
+    return 0.63 + 1e-4 * k + NOISE[s - 1]
+
+
+def rows_by_state(rows, quantity):
+    return {r[1]: r for r in rows if r[2] == quantity}
+
+
+def test_a_shift_of_many_standard_errors_is_found_and_noise_is_not(tmp_path):
+    reference = compare.values_by_state(write_run(tmp_path / "ref", phi_reference))
+    shifted = compare.values_by_state(write_run(tmp_path / "shift", lambda k, s: phi_reference(k, s) + (5e-3 if k == 1 else 0.0)))
+    reordered = compare.values_by_state(write_run(tmp_path / "noise", lambda k, s: phi_reference(k, 6 - s if s < 5 else s) + 1e-5))
+    rows = rows_by_state(compare.compare(reference, shifted), "phi")
+    diff, error, n = rows["01-up"][3:6]
+    assert n == 5 and diff == pytest.approx(5e-3) and error == pytest.approx(np.sqrt(2) * np.std(NOISE, ddof=1) / np.sqrt(5))
+    assert compare.verdict(diff, error, float("nan")) == (False, None)
+    assert compare.verdict(*rows["00-assemble"][3:5], float("nan"))[0]
+    for state, row in rows_by_state(compare.compare(reference, reordered), "phi").items():
+        assert compare.verdict(row[3], row[4], float("nan"))[0], state
+
+
+def test_the_scale_runs_bound_the_acceptable_difference(tmp_path):
+    reference = compare.values_by_state(write_run(tmp_path / "ref", phi_reference))
+    scale = compare.values_by_state(write_run(tmp_path / "zeta", lambda k, s: phi_reference(k, s) + 2e-4))
+    run = compare.values_by_state(write_run(tmp_path / "run", lambda k, s: phi_reference(k, s) + 3e-4 * (k == 2)))
+    rows = rows_by_state(compare.compare(reference, run, [scale]), "phi")
+    assert rows["02-down"][6] == pytest.approx(2e-4)
+    assert compare.verdict(*rows["02-down"][3:5], rows["02-down"][6]) == (True, False)
+    assert compare.verdict(*rows["01-up"][3:5], rows["01-up"][6]) == (True, True)
+
+
+def test_phi_change_over_the_cycle_and_the_steps_ratio(tmp_path):
+    reference = compare.values_by_state(write_run(tmp_path / "ref", phi_reference))
+    assert reference[("A", "cycle")]["dphi"] == {s: pytest.approx(2e-4) for s in range(1, 6)}
+    faster = write_run(tmp_path / "fast", phi_reference)
+    with open(os.path.join(faster, "summary.tsv")) as handle:
+        text = handle.read()
+    rows = text.splitlines()
+    header = rows[0].split("\t")
+    halved = [rows[0]] + ["\t".join(str(float(v) / 2) if header[i] == "steps" else v
+                                    for i, v in enumerate(r.split("\t"))) for r in rows[1:]]
+    with open(os.path.join(faster, "summary.tsv"), "w") as handle:
+        handle.write("\n".join(halved) + "\n")
+    assert compare.steps_ratio(reference, compare.values_by_state(faster)) == pytest.approx(0.5)
+
+
+def test_state_names_that_are_not_the_decks_are_refused():
+    assert compare.state_key("A0-3-12-down") == ("A0", "12-down")
+    with pytest.raises(ValueError, match="SERIES-SAMPLE-INDEX-LEG"):
+        compare.state_key("A-1-up")
