@@ -1,6 +1,7 @@
 """Pressure cycles: branches, Delta Phi_irr(P), the energy balance of eq. (14), the homogeneous
 shrinking / expansion predictions of section III D, and averages over samples."""
 import numpy as np
+from scipy.integrate import trapezoid    # np.trapz is gone in NumPy 2, np.trapezoid not in 1.24
 
 PRESSURE_DIGITS = 4    # pressures equal to this many significant digits are the same level
 
@@ -49,7 +50,7 @@ def energy_balance(up_branch, down_branch, plane_modulus):
     start, end = up_branch[0], down_branch[-1]
     if pressure_key(start["P"]) != pressure_key(end["P"]):
         return None
-    fed = np.pi / 6.0 * np.trapz(dphi / phi ** 2, pressures) / plane_modulus
+    fed = np.pi / 6.0 * trapezoid(dphi / phi ** 2, pressures) / plane_modulus
     elastic = end["wtilde"] - start["wtilde"]
     potential = np.pi / 6.0 * start["P"] / plane_modulus * (1.0 / end["phi"] - 1.0 / start["phi"])
     return {"dw_ext": float(fed), "dw_elastic": float(elastic), "dw_potential": float(potential),
@@ -106,3 +107,19 @@ def sample_average(values):
         return float("nan"), float("nan")
     spread = float(np.std(values, ddof=1)) if len(values) > 1 else 0.0
     return float(np.mean(values)), spread
+
+
+def format_average(mean, std, digits, scale=1.0):
+    """'mean ± std' at `digits` decimals after multiplying by `scale`; the mean alone when std is None
+    (or not finite), '-' without a mean."""
+    if mean is None or not np.isfinite(mean):
+        return "-"
+    text = f"{mean * scale:.{digits}f}"
+    return text + (f" ± {std * scale:.{digits}f}" if std is not None and np.isfinite(std) else "")
+
+
+def format_samples(values, digits, scale=1.0):
+    """The average over samples as the drivers print it: mean ± sd, the mean alone for one sample."""
+    mean, std = sample_average(values)
+    single = np.count_nonzero(np.isfinite(np.asarray(values, float))) == 1
+    return format_average(mean, None if single else std, digits, scale)

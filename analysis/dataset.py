@@ -14,14 +14,14 @@ import json
 import os
 import platform
 import socket
-import subprocess
 import sys
 import time
 
 from . import AnalysisError
 from .analyse import (compact_path, frictional_samples, make_gap_grid, prediction_references, sample_of,
                       state_result, summary_rows, write_compact)
-from .runner import root_dir, stem_key
+from .paths import git_commit
+from .summary import stem_key
 
 MODULI_COLUMNS = ("B", "G", "BV", "GV")     # summary.tsv columns the analysis adds (doc/moduli.md)
 JOB_COLUMNS = ["series", "sample", "states", "steps", "wall_s", "commit", "host", "cpu", "exported", "command"]
@@ -165,16 +165,6 @@ def write_jobs_table(dest):
 
 def _total(rows, column):
     return f"{sum(float(row.get(column, 'nan')) for row in rows):.10g}"
-
-
-def git_commit():
-    """The checkout's commit (git rev-parse --short HEAD at the repository root), or 'unknown'."""
-    try:
-        result = subprocess.run(["git", "-C", root_dir(), "rev-parse", "--short", "HEAD"], capture_output=True,
-                                text=True)
-    except OSError:
-        return "unknown"
-    return result.stdout.strip() if result.returncode == 0 else "unknown"
 
 
 def cpu_model():

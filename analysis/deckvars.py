@@ -9,6 +9,8 @@ import os
 import re
 from dataclasses import dataclass
 
+from .paths import deck_dir
+
 NUMBER = re.compile(r"^[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?$")
 INTEGER = re.compile(r"^[+-]?[0-9]+$")
 NAME = re.compile(r"^[A-Za-z0-9_]+$")
@@ -28,8 +30,7 @@ class DeckVariable:
 
 
 def table_path(decks=None):
-    from . import runner
-    return os.path.join(decks or runner.deck_dir(), "variables.tsv")
+    return os.path.join(decks or deck_dir(), "variables.tsv")
 
 
 def load(path=None):

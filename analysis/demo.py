@@ -10,12 +10,14 @@ import argparse
 import os
 import sys
 
-from . import runner
+from . import drivers, runner
+from .paths import root_dir
+from .progress import Progress
 
 
 def parse(argv):
     parser = argparse.ArgumentParser(prog="isopack demo", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", default=os.path.join(runner.root_dir(), "results", "demo"), help="run directory")
+    parser.add_argument("--out", default=os.path.join(root_dir(), "results", "demo"), help="run directory")
     parser.add_argument("--n", type=int, default=500, help="beads per sample (default 500)")
     parser.add_argument("--series", nargs="+", default=["A", "D"], choices=["A", "B", "C", "D", "A0"])
     parser.add_argument("--pmax", type=float, default=1e8, help="top of the cycle, Pa (default 1e8)")
@@ -23,7 +25,7 @@ def parse(argv):
     parser.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
                         help="a deck variable for every job (doc/study.md), e.g. --var relax fire")
     parser.add_argument("--quiet", action="store_true", help="report states only, not every progress line")
-    return runner.parse_driver_arguments(parser, argv)
+    return drivers.parse_driver_arguments(parser, argv)
 
 
 def demo_jobs(series, n, pmax):
@@ -42,17 +44,17 @@ def main(argv=None):
     common = dict(args.var)
     common.setdefault("thermo_every", 20000)
     # a run directory that holds another run (other beads, series parameters, code) stops here
-    if runner.refused("demo", args.out, jobs, common, args.allow_changed_code, "./isopack demo"):
+    if drivers.refused("demo", args.out, jobs, common, args.allow_changed_code, "./isopack demo"):
         return 2
     print(f"demo: series {' '.join(args.series)}, {args.n} beads, 1 sample each, cycle to {args.pmax:.3g} Pa and "
           f"back, {args.jobs} at once, into {args.out}")
     print("demo: each line gives the state being reached and how far it is from equilibrium (tolerances: "
           "stress 1e-4, force 1e-4, energy 1e-7); it resumes where it stopped if run again")
     os.makedirs(args.out, exist_ok=True)
-    progress = runner.Progress(quiet_thermo=args.quiet)
+    progress = Progress(quiet_thermo=args.quiet)
     failures = runner.run_jobs(jobs, args.out, args.jobs, progress, common=common,
-                               command=runner.command_line("demo", argv), allow_changed_code=args.allow_changed_code)
-    return runner.finish("demo", args.out, failures, analyse=True)
+                               command=drivers.command_line("demo", argv), allow_changed_code=args.allow_changed_code)
+    return drivers.finish("demo", args.out, failures, analyse=True)
 
 
 if __name__ == "__main__":

@@ -35,8 +35,9 @@ class Snapshot:
         return len(next(iter(self.columns.values()))) if self.columns else 0
 
 
-def read_summary(run_dir):
-    """Rows of summary.tsv as dicts, numbers converted; columns selected by name."""
+def read_summary(run_dir, allow_empty=False):
+    """Rows of summary.tsv as dicts, numbers converted; columns selected by name. A table without rows
+    is an error unless `allow_empty` (a run whose jobs all failed before their first state)."""
     path = os.path.join(run_dir, "summary.tsv")
     if not os.path.isfile(path):
         raise AnalysisError(f"{path}: file missing (is '{run_dir}' a run directory?)")
@@ -47,7 +48,7 @@ def read_summary(run_dir):
         if missing:
             raise AnalysisError(f"{path}: column '{missing[0]}' missing (has: {' '.join(header)})")
         rows = [_typed_row(row, path, number) for number, row in enumerate(reader, start=2)]
-    if not rows:
+    if not rows and not allow_empty:
         raise AnalysisError(f"{path}: no rows")
     return rows
 

@@ -22,16 +22,15 @@ ASSEMBLING = {
     "A0": "state A, cycled with mu = 0",
 }
 
-# Section III B: numbers reported along the cycle (P up to 100 MPa and back).
+# Section III B: numbers reported along the cycle (P up to 100 MPa and back), for the cycle landmarks
+# the drivers print (analysis/landmarks.py).
 CYCLE = {
     "max_pressure": 100e6,
     "zstar_at_max": {"A": 7.3, "C": 7.3},
-    "zstar_after_cycle": {"A": 4.8, "B": 4.5, "C": 4.6, "D": 4.6},
-    "phi_change_after_cycle_bound": 2e-4,    # |Delta Phi| after the cycle for A, B, C
-    "dphi_irr_order": 1e-4,
+    "x0_vanishes_at_max": ("C", "D"),
+    "zstar_after_cycle": {"A": 4.8, "B": 4.5, "C": 4.6, "D": 4.6, "A0": 6.07},    # A0: frictionless, back to A's
+    "phi_change_after_cycle_bound": 2e-4,    # |Delta Phi| after the cycle, for these series:
+    "phi_change_bounded": ("A", "B", "C"),
 }
-
-# Glass (section II A).
-GLASS = {"E": 70e9, "nu": 0.3, "mu": 0.3}
 
 TABLE_COLUMNS = ["phi", "zstar", "x0", "Z2", "M1", "M2"]

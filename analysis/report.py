@@ -2,7 +2,7 @@
 import os
 
 from .figures import CAPTIONS
-from .runner import comparison_with_paper
+from .landmarks import comparison_with_paper
 from .tables import moduli_rows
 
 LANDMARK_COLUMNS = ("phi", "zstar", "x0", "Z2", "M1", "M2")    # the summary columns comparison_with_paper reads
@@ -64,7 +64,7 @@ def write_report(analysis, out_dir, figure_paths, table_paths, checks, energy_ro
     lines += ["", "Files: " + ", ".join(f"[{os.path.basename(p)}]({os.path.relpath(p, out_dir)})"
                                         for p in table_paths), ""]
     lines += ["## Cycle landmarks (summary.tsv)", "",
-              "As the drivers print them (analysis/runner.py), from the summary rows that compute packing wrote, "
+              "As the drivers print them (analysis/landmarks.py), from the summary rows that compute packing wrote, "
               "not recomputed:", "", "```"] + landmark_lines(analysis) + ["```", ""]
     lines += ["## Energy balance of the cycle (eq. 14)", "",
               "Δw̃_ext = (π/6)∫ΔΦ_irr dP/(ẼΦ²) must cover the change of elastic energy Δw̃_el and of the "

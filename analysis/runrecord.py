@@ -23,6 +23,8 @@ import subprocess
 import time
 
 from . import deckvars
+from .paths import deck_dir, git_commit, root_dir
+from .summary import SUMMARY_COLUMNS, read_rows
 
 RECORD = "run.json"
 FORMAT = 1
@@ -113,8 +115,7 @@ def _variable_differences(name, deck, was, now, skip=()):
 
 def source_files():
     """The files whose content makes the results, relative to the checkout."""
-    from . import runner
-    root = runner.root_dir()
+    root = root_dir()
     files = []
     for folder, suffixes in (("lammps-inputs", (".lmp", ".tsv")), ("src", (".h", ".cpp"))):
         path = os.path.join(root, folder)
@@ -124,26 +125,23 @@ def source_files():
 
 
 def source_digests():
-    from . import runner
     digests = {}
     for name in source_files():
-        with open(os.path.join(runner.root_dir(), name), "rb") as handle:
+        with open(os.path.join(root_dir(), name), "rb") as handle:
             digests[name] = hashlib.sha256(handle.read()).hexdigest()[:16]
     return digests
 
 
 def commit():
     """git's short commit of the checkout, '+changes' if the decks or sources differ from it."""
-    from . import runner
+    head = git_commit()
+    if head == "unknown":
+        return head
     try:
-        head = subprocess.run(["git", "-C", runner.root_dir(), "rev-parse", "--short", "HEAD"], capture_output=True,
-                              text=True)
-        if head.returncode != 0:
-            return "unknown"
-        clean = subprocess.run(["git", "-C", runner.root_dir(), "diff", "--quiet", "HEAD", "--", "src", "lammps-inputs"])
+        clean = subprocess.run(["git", "-C", root_dir(), "diff", "--quiet", "HEAD", "--", "src", "lammps-inputs"])
     except OSError:
         return "unknown"
-    return head.stdout.strip() + ("" if clean.returncode == 0 else "+changes")
+    return head + ("" if clean.returncode == 0 else "+changes")
 
 
 def _code_differences(record):
@@ -158,10 +156,10 @@ def _code_differences(record):
 def _legacy_record(run_dir, jobs, common, table):
     """(problems, recorded jobs) for a directory with states and no record: what its states show
     (beads, cycle friction and pressures, material) must be what the jobs ask."""
-    from . import runner
+    from . import runner    # runner imports this module: here, not at the top
     rows = {}
-    for fields in runner.read_rows(run_dir):
-        row = dict(zip(runner.SUMMARY_COLUMNS, fields))
+    for fields in read_rows(run_dir):
+        row = dict(zip(SUMMARY_COLUMNS, fields))
         rows.setdefault(f"{row['series']}-{row['sample']}", []).append(row)
     if not rows:
         return [], {}
@@ -204,9 +202,8 @@ def _beads(run_dir, stem):
 
 def _deck_defaults():
     """E, nu, diameter and density as settings.lmp sets them (`variable NAME index VALUE`)."""
-    from . import runner
     defaults = {}
-    with open(os.path.join(runner.deck_dir(), "settings.lmp")) as handle:
+    with open(os.path.join(deck_dir(), "settings.lmp")) as handle:
         for line in handle:
             words = line.split()
             if len(words) >= 4 and words[0] == "variable" and words[2] == "index":

@@ -9,7 +9,9 @@ import argparse
 import os
 import sys
 
-from . import runner
+from . import drivers, runner
+from .paths import root_dir
+from .progress import Progress
 
 # series: (protocol, friction of the cycle, top of the cycle in Pa, series whose assembled state it cycles)
 SERIES = {
@@ -25,7 +27,7 @@ SERIES = {
 
 def parse(argv):
     parser = argparse.ArgumentParser(prog="isopack study", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", default=os.path.join(runner.root_dir(), "results", "study"), help="run directory")
+    parser.add_argument("--out", default=os.path.join(root_dir(), "results", "study"), help="run directory")
     parser.add_argument("--n", type=int, default=4000, help="beads per sample (paper: 4000)")
     parser.add_argument("--samples", type=int, default=5, help="samples per series (paper: 5)")
     parser.add_argument("--series", nargs="+", default=list(SERIES), choices=list(SERIES))
@@ -38,7 +40,7 @@ def parse(argv):
                         help="assemble the initial states only (no cycle); a later run without it cycles them")
     parser.add_argument("--dry-run", action="store_true", help="list the jobs and their commands, run nothing")
     parser.add_argument("--quiet", action="store_true", help="report states only, not every progress line")
-    return runner.parse_driver_arguments(parser, argv)
+    return drivers.parse_driver_arguments(parser, argv)
 
 
 def study_jobs(series_names, samples, n, pmax=None):
@@ -68,7 +70,7 @@ def main(argv=None):
     common = dict(args.var)
     common.setdefault("thermo_every", 50000)
     # a wrong value, or a run directory that holds another run, stops here: nothing is written
-    if runner.refused("study", args.out, jobs, common, args.allow_changed_code, "./isopack study"):
+    if drivers.refused("study", args.out, jobs, common, args.allow_changed_code, "./isopack study"):
         return 2
     if args.dry_run:
         for job in jobs:
@@ -80,9 +82,9 @@ def main(argv=None):
     print(f"study: {len(jobs)} jobs ({' '.join(args.series)} x {args.samples} samples of {args.n} beads), "
           f"{args.jobs} at once on {args.ranks} rank(s) each, into {args.out}")
     os.makedirs(args.out, exist_ok=True)
-    failures = runner.run_jobs(jobs, args.out, args.jobs, runner.Progress(quiet_thermo=args.quiet), args.ranks,
-                               common, command=runner.command_line("study", argv), allow_changed_code=args.allow_changed_code)
-    return runner.finish("study", args.out, failures)
+    failures = runner.run_jobs(jobs, args.out, args.jobs, Progress(quiet_thermo=args.quiet), args.ranks,
+                               common, command=drivers.command_line("study", argv), allow_changed_code=args.allow_changed_code)
+    return drivers.finish("study", args.out, failures)
 
 
 if __name__ == "__main__":

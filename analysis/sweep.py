@@ -19,6 +19,9 @@ import os
 import sys
 
 from . import runner
+from .cycles import format_average, format_samples
+from .progress import Progress
+from .readers import read_summary
 from .reference import TABLE_COLUMNS, TABLE_I
 
 DIGITS = {"phi": 4, "zstar": 3, "x0": 1, "Z2": 2, "M1": 3, "M2": 3}
@@ -76,8 +79,7 @@ def variant_jobs(series, n, samples, variables, dense_dir=None):
 
 
 def _cell(values, column):
-    mean, std, count = runner.mean_std([v * SCALE.get(column, 1.0) for v in values])
-    return runner._format(mean, std, count, DIGITS[column])
+    return format_samples(values, DIGITS[column], SCALE.get(column, 1.0))
 
 
 def table(series, variants, out_dir):
@@ -85,20 +87,15 @@ def table(series, variants, out_dir):
     lines = ["| variant | samples | Φ | z* | x0 (%) | Z(2) | M1 | M2 | steps (M) | all equilibrated |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for variables in variants:
-        summary = os.path.join(out_dir, variant_label(variables), "summary.tsv")
-        rows = [row for row in runner.read_summary(summary) if row["leg"] == "assemble"] \
-            if os.path.exists(summary) else []
+        run_dir = os.path.join(out_dir, variant_label(variables))
+        rows = [row for row in read_summary(run_dir, allow_empty=True) if row["leg"] == "assemble"] \
+            if os.path.exists(os.path.join(run_dir, "summary.tsv")) else []
         cells = [_cell([row[c] for row in rows], c) for c in TABLE_COLUMNS]
         steps = _cell([row["steps"] / 1e6 for row in rows], "zstar") if rows else "-"
         settled = "yes" if rows and all(row["equilibrated"] == 1.0 for row in rows) else "no"
         name = ", ".join(f"{k} = {v}" for k, v in variables.items()) or "default"
         lines.append(f"| {name} | {len(rows)} | " + " | ".join(cells) + f" | {steps} | {settled} |")
-    paper = TABLE_I[series]
-    cells = []
-    for column in TABLE_COLUMNS:
-        value, sd = paper[column]
-        scale = SCALE.get(column, 1.0)
-        cells.append(f"{value * scale:.{DIGITS[column]}f}" + (f" ± {sd * scale:.{DIGITS[column]}f}" if sd else ""))
+    cells = [format_average(*TABLE_I[series][column], DIGITS[column], SCALE.get(column, 1.0)) for column in TABLE_COLUMNS]
     lines.append("| paper II | 5 | " + " | ".join(cells) + " | | |")
     return lines
 
@@ -107,7 +104,7 @@ def main(argv=None):
     args = parse(sys.argv[1:] if argv is None else argv)
     failures = {}
     if not args.table_only:
-        progress = runner.Progress(quiet_thermo=True)
+        progress = Progress(quiet_thermo=True)
         for variables in args.variant:
             run_dir = os.path.join(args.out, variant_label(variables))
             os.makedirs(run_dir, exist_ok=True)

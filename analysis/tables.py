@@ -5,7 +5,7 @@ import os
 import numpy as np
 
 from . import curves
-from .cycles import sample_average
+from .cycles import format_average, sample_average
 from .dataset import MODULI_COLUMNS, moduli_columns, read_table, write_table
 from .moduli import MODULI_METRICS, STIFFNESS_COMPONENTS
 from .reference import ASSEMBLING, TABLE_COLUMNS, TABLE_I
@@ -31,13 +31,11 @@ def table_one(analysis):
     return rows
 
 
+DIGITS = {"phi": 4, "zstar": 3, "x0": 2, "Z2": 3, "M1": 3, "M2": 3}
+
+
 def _format(column, mean, std):
-    scale = 100.0 if column in PERCENT else 1.0
-    digits = {"phi": 4, "zstar": 3, "x0": 2, "Z2": 3, "M1": 3, "M2": 3}[column]
-    if mean is None or not np.isfinite(mean):
-        return "-"
-    text = f"{mean * scale:.{digits}f}"
-    return text + (f" ± {std * scale:.{digits}f}" if std is not None and np.isfinite(std) else "")
+    return format_average(mean, std, DIGITS[column], 100.0 if column in PERCENT else 1.0)
 
 
 def write_table_one(analysis, out_dir):

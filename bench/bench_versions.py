@@ -17,7 +17,7 @@ import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from analysis import runner    # noqa: E402
+from analysis import launch, readers    # noqa: E402
 
 # the quick settings of tests/python/test_decks.py: a small cycle in a minute or two
 QUICK = {"tol_force": 1e-3, "tol_stress": 1e-3, "tol_energy": 1e-6, "dtfrac": 0.1, "thermo_every": 20000}
@@ -26,7 +26,7 @@ TIMINGS = ("wall_s",)    # summary.tsv's columns of time taken, not of the physi
 
 
 def run_deck(name, out, log, **variables):
-    command = runner.deck_command(name, variables, os.path.join(out, log))
+    command = launch.deck_command(name, variables, os.path.join(out, log))
     result = subprocess.run(command, capture_output=True, text=True)
     if result.returncode != 0:
         raise SystemExit(f"{name} failed:\n{result.stdout[-3000:]}{result.stderr[-3000:]}")
@@ -37,7 +37,7 @@ def cycle(out):
     run_deck("assemble.lmp", out, "assemble.log", protocol="A", n=N_BEADS, seed=5, dir=out, imax=1e-2, **QUICK)
     run_deck("cycle.lmp", out, "cycle.log", series="A", dir=out, P0=1e4, Pmax=1e5, imax_down=1e-3,
              start=os.path.join(out, "states", "A-1-00-assemble.restart"), **QUICK)
-    rows = runner.read_summary(os.path.join(out, "summary.tsv"))
+    rows = readers.read_summary(out)
     print(f"cycle: {len(rows)} states in {out}: " + ", ".join(f"{r['state']} P={r['P']:.4g}" for r in rows))
 
 

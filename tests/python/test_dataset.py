@@ -10,7 +10,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from analysis import AnalysisError, analyse, curves, runner
+from analysis import AnalysisError, analyse, curves, landmarks, readers
 from analysis.analyse import analyse_runs, compact_path
 from analysis.dataset import (JOB_COLUMNS, MODULI_COLUMNS, TABLE_BEGIN, TABLE_END, cycle_complete, export,
                               jobs_table, main, run_provenance)
@@ -185,9 +185,9 @@ def test_command_lines_export_and_analyse_a_dataset(tmp_path, fixture_run, analy
     run_report = open(os.path.join(analysed_fixture, "report.md")).read()
     table_rows = [line for line in open(os.path.join(analysed_fixture, "table1.md")) if line.startswith("| A")]
     assert len(table_rows) == 4 and all(line in report for line in table_rows)
-    landmarks = runner.comparison_with_paper(runner.read_summary(os.path.join(fixture_run, "summary.tsv")))
-    assert any("after the cycle: z* 6.050 ± 0.071" in line for line in landmarks)
-    for line in landmarks:    # z* and x0 at the top, z* and the change of Phi after the cycle, flagged states
+    lines = landmarks.comparison_with_paper(readers.read_summary(fixture_run))
+    assert any("after the cycle: z* 6.050 ± 0.071" in line for line in lines)
+    for line in lines:    # z* and x0 at the top, z* and the change of Phi after the cycle, flagged states
         assert line in report and line in run_report
     assert "for 15 of 15 states when their reference dataset was exported" in report
 

@@ -12,7 +12,7 @@ import time
 import numpy as np
 import pytest
 
-from analysis import deckvars, runner, runrecord
+from analysis import deckvars, launch, paths, progress, readers, runner, runrecord, summary
 
 LMP = os.environ.get("ISOPACK_LMP")
 pytestmark = pytest.mark.skipif(not LMP, reason="ISOPACK_LMP is not set: run through ./isopack test, or "
@@ -27,7 +27,7 @@ CYCLE = {"P0": 1e4, "Pmax": 3.1622776601683795e4, "imax_down": 1e-3}
 
 def deck(name, log, timeout=240, **variables):
     """Runs one deck; returns (exit status, screen output)."""
-    command = runner.deck_command(name, {k: v for k, v in variables.items()}, log)
+    command = launch.deck_command(name, {k: v for k, v in variables.items()}, log)
     result = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
     return result.returncode, result.stdout + result.stderr
 
@@ -70,9 +70,9 @@ def test_assembling_writes_the_state_in_full(assembled):
     states = os.path.join(assembled, "states")
     for suffix in ("restart", "grains", "contacts", "row"):
         assert os.path.exists(os.path.join(states, f"A-1-00-assemble.{suffix}")), suffix
-    rows = runner.read_summary(os.path.join(assembled, "summary.tsv"))
+    rows = readers.read_summary(assembled)
     with open(os.path.join(assembled, "summary.tsv")) as handle:
-        assert handle.readline().rstrip("\n").split("\t") == runner.SUMMARY_COLUMNS
+        assert handle.readline().rstrip("\n").split("\t") == summary.SUMMARY_COLUMNS
     assert len(rows) == 1
     row = rows[0]
     assert (row["series"], row["sample"], row["leg"], row["state"]) == ("A", 1.0, "assemble", "A-1-00-assemble")
@@ -101,7 +101,7 @@ def test_cycle_steps_up_then_back_down(assembled, tmp_path):
     status, output = deck("cycle.lmp", os.path.join(run_dir, "cycle.log"), series="A0", mu=0.0, dir=run_dir,
                           start=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **CYCLE, **QUICK)
     assert status == 0, output
-    rows = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    rows = readers.read_summary(run_dir)
     assert [r["state"] for r in rows] == ["A0-1-00-assemble", "A0-1-01-up", "A0-1-02-down"]
     assert [r["P"] for r in rows] == pytest.approx([1e4, 10 ** 4.5, 1e4], rel=1e-9)
     assert all(r["equilibrated"] == 1.0 for r in rows)
@@ -116,7 +116,7 @@ def test_cycle_steps_up_then_back_down(assembled, tmp_path):
     status, output = deck("cycle.lmp", os.path.join(run_dir, "again.log"), series="A0", mu=0.0, dir=run_dir,
                           start=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **CYCLE, **QUICK)
     assert status == 0 and "nothing to do" in output, output
-    assert len(runner.read_summary(os.path.join(run_dir, "summary.tsv"))) == 3
+    assert len(readers.read_summary(run_dir)) == 3
 
 
 def test_killed_cycle_resumes_from_its_last_complete_state(assembled, tmp_path):
@@ -127,7 +127,7 @@ def test_killed_cycle_resumes_from_its_last_complete_state(assembled, tmp_path):
     # killed in the middle however fast the steps are
     expected = ["A-1-00-assemble"] + [f"A-1-{k:02d}-up" for k in range(1, 5)] + \
         [f"A-1-{k:02d}-down" for k in range(5, 9)]
-    command = runner.deck_command("cycle.lmp", variables, os.path.join(run_dir, "killed.log"))
+    command = launch.deck_command("cycle.lmp", variables, os.path.join(run_dir, "killed.log"))
     first_up = os.path.join(run_dir, "states", "A-1-01-up.row")
     with subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) as proc:
         deadline = time.time() + 120
@@ -145,8 +145,8 @@ def test_killed_cycle_resumes_from_its_last_complete_state(assembled, tmp_path):
     assert "starts at state" in output and "from " + os.path.join(run_dir, "states") in output
     with open(first_up) as handle:
         assert handle.read() == first_row    # a complete state is never rewritten
-    runner.rebuild_summary(run_dir)
-    rows = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    summary.rebuild_summary(run_dir)
+    rows = readers.read_summary(run_dir)
     assert [r["state"] for r in rows] == expected
     assert all(r["equilibrated"] == 1.0 for r in rows)
     # the deck's own appended table holds each state once as well
@@ -160,12 +160,12 @@ def test_reconstructed_vibration_C_from_a_dense_state(assembled, tmp_path):
     status, output = deck("assemble.lmp", os.path.join(run_dir, "c.log"), protocol="C", n=N_BEADS, dir=run_dir,
                           dense=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **ASSEMBLE)
     assert status == 0, output
-    (row,) = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    (row,) = readers.read_summary(run_dir)
     assert row["state"] == "C-1-00-assemble" and row["mu"] == 0.3 and row["P"] == 1e4
     assert row["equilibrated"] == 1.0
     # recompressed with friction: mobilised, fewer contacts than the frictionless start
     assert row["M1"] > 0 and row["M2"] > 0
-    (start,) = runner.read_summary(os.path.join(assembled, "summary.tsv"))
+    (start,) = readers.read_summary(assembled)
     assert row["zstar"] < start["zstar"]
 
 
@@ -174,7 +174,7 @@ def test_direct_compression_D_is_loose(tmp_path):
     status, output = deck("assemble.lmp", os.path.join(run_dir, "d.log"), protocol="D", n=N_BEADS, seed=3,
                           dir=run_dir, **ASSEMBLE)
     assert status == 0, output
-    (row,) = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    (row,) = readers.read_summary(run_dir)
     assert row["P"] == 1e3 and row["mu"] == 0.3 and row["equilibrated"] == 1.0
     # loose, few contacts, rattlers (Table I: 0.5923, 4.546, 11 %; 100 beads scatter more)
     assert 0.53 < row["phi"] < 0.61 and row["zstar"] < 5.2 and row["x0"] > 0.0
@@ -186,7 +186,7 @@ def test_unconverged_state_is_recorded_as_such(assembled, tmp_path):
                           start=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **CYCLE, **QUICK)
     assert status == 0, output
     assert "did not reach equilibrium in 50 steps" in output
-    rows = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    rows = readers.read_summary(run_dir)
     assert [(r["steps"], r["equilibrated"]) for r in rows[1:]] == [(50.0, 0.0), (50.0, 0.0)]
 
 
@@ -257,7 +257,7 @@ def test_every_relaxation_scheme_reaches_the_equilibrium_of_the_cycle(assembled,
                           start=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **CYCLE, **QUICK,
                           **relax)
     assert status == 0, output
-    rows = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    rows = readers.read_summary(run_dir)
     assert [r["state"] for r in rows] == ["A-1-00-assemble", "A-1-01-up", "A-1-02-down"]
     assert all(r["equilibrated"] == 1.0 and r["steps"] < 3000000 for r in rows)
     assert rows[1]["phi"] > rows[0]["phi"]
@@ -273,7 +273,7 @@ def test_reconstructed_vibration_C_runs_its_flight_without_the_scheme(assembled,
                           dense=os.path.join(assembled, "states", "A-1-00-assemble.restart"), relax="drag",
                           **ASSEMBLE)
     assert status == 0, output
-    (row,) = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    (row,) = readers.read_summary(run_dir)
     assert row["state"] == "C-1-00-assemble" and row["equilibrated"] == 1.0 and row["M1"] > 0
 
 
@@ -291,8 +291,8 @@ def test_summary_is_rebuilt_from_complete_states_only(assembled, tmp_path):
             handle.write(text)
     with open(os.path.join(run_dir, "summary.tsv"), "w") as handle:
         handle.write("stale\n" + row + row)
-    assert runner.rebuild_summary(run_dir) == 2
-    rows = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    assert summary.rebuild_summary(run_dir) == 2
+    rows = readers.read_summary(run_dir)
     assert [r["state"] for r in rows] == ["A-1-00-assemble", "A-1-01-up"]
 
 
@@ -309,10 +309,10 @@ def test_two_ranks_give_the_same_cycle_as_one(assembled, tmp_path):
         run_dir = str(tmp_path / f"np{ranks}")
         variables = dict(series="A", dir=run_dir, start=os.path.join(assembled, "states", "A-1-00-assemble.restart"),
                          **CYCLE, **QUICK)
-        command = runner.deck_command("cycle.lmp", variables, os.path.join(str(tmp_path), f"np{ranks}.log"), ranks)
+        command = launch.deck_command("cycle.lmp", variables, os.path.join(str(tmp_path), f"np{ranks}.log"), ranks)
         result = subprocess.run(command, capture_output=True, text=True, timeout=240)
         assert result.returncode == 0, result.stdout + result.stderr
-        rows[ranks] = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+        rows[ranks] = readers.read_summary(run_dir)
     assert [r["state"] for r in rows[1]] == [r["state"] for r in rows[2]]
     for one, two in zip(rows[1], rows[2]):
         assert one["steps"] == two["steps"]
@@ -336,7 +336,7 @@ def test_decompression_that_broke_the_network_no_longer_does(tmp_path, imax_cont
                           start=start, dir=run_dir, thermo_every=100000, **extra)
     assert status == 0, output
     assert "starts at state 6" in output
-    rows = {row["state"]: row for row in runner.read_summary(os.path.join(run_dir, "summary.tsv"))}
+    rows = {row["state"]: row for row in readers.read_summary(run_dir)}
     first = rows["D-1-06-down"]
     assert first["equilibrated"] == 1.0
     assert (first["broken_steps"] > 0) == breaks
@@ -356,7 +356,7 @@ def test_decks_and_drivers_refuse_a_variable_in_the_same_words(tmp_path, deck_na
     if ranks == 2 and shutil.which("mpirun") is None:
         pytest.skip("mpirun is not installed")
     (expected,) = deckvars.problems({name: value}, [deck_name])
-    command = runner.deck_command(deck_name, {"dir": str(tmp_path), name: value}, str(tmp_path / "bad.log"), ranks)
+    command = launch.deck_command(deck_name, {"dir": str(tmp_path), name: value}, str(tmp_path / "bad.log"), ranks)
     result = subprocess.run(command, capture_output=True, text=True, timeout=120)
     assert result.returncode != 0
     assert "ERROR: " + expected in result.stdout + result.stderr
@@ -369,7 +369,7 @@ def test_the_variables_table_lists_every_variable_of_the_decks_and_the_docs_name
     table = deckvars.load()
     used = {}
     for deck_name in ("settings.lmp", "assemble.lmp", "cycle.lmp", "probe_moduli.lmp"):
-        with open(os.path.join(runner.deck_dir(), deck_name)) as handle:
+        with open(os.path.join(paths.deck_dir(), deck_name)) as handle:
             text = handle.read()
         names = set(re.findall(r"variable\s+(\w+)\s+index", text)) | set(re.findall(r"is_defined\(variable,(\w+)\)", text))
         names.discard("fresh_pair")    # set by assemble.lmp itself, for system.lmp
@@ -383,7 +383,7 @@ def test_the_variables_table_lists_every_variable_of_the_decks_and_the_docs_name
         assert variable.name in used, f"variables.tsv: {variable.name} is used by no deck"
         if variable.decks == "all":
             assert "settings.lmp" in used[variable.name] or variable.name == "deckdir", variable.name
-    with open(os.path.join(runner.root_dir(), "doc", "study.md")) as handle:
+    with open(os.path.join(paths.root_dir(), "doc", "study.md")) as handle:
         study = handle.read()
     for variable in table:
         assert f"`{variable.name}`" in study, f"doc/study.md does not describe the variable {variable.name}"
@@ -396,13 +396,13 @@ def test_the_runner_gives_each_deck_its_own_variables(assembled, tmp_path):
     shutil.copytree(os.path.join(assembled, "states"), os.path.join(run_dir, "states"))
     job = runner.Job(series="A", sample=1, protocol="A", n=N_BEADS, seed=5, pmax=CYCLE["Pmax"],
                      extra=dict(ASSEMBLE, imax_down=1e-3))
-    failures = runner.run_jobs([job], run_dir, 1, runner.Progress(quiet_thermo=True))
+    failures = runner.run_jobs([job], run_dir, 1, progress.Progress(quiet_thermo=True))
     assert failures == {}
-    rows = runner.read_summary(os.path.join(run_dir, "summary.tsv"))
+    rows = readers.read_summary(run_dir)
     assert [r["state"] for r in rows] == ["A-1-00-assemble", "A-1-01-up", "A-1-02-down"]
     record = runrecord.load(run_dir)
     assert record["jobs"]["A-1"]["n"] == N_BEADS and record["jobs"]["A-1"]["cycle"]["variables"]["imax_down"] == "0.001"
     assert "imax" in record["jobs"]["A-1"]["assemble"] and "imax" not in record["jobs"]["A-1"]["cycle"]["variables"]
     again = runner.run_jobs([runner.Job(series="A", sample=1, protocol="A", n=2 * N_BEADS, seed=5, pmax=CYCLE["Pmax"],
-                                        extra=dict(ASSEMBLE, imax_down=1e-3))], run_dir, 1, runner.Progress())
+                                        extra=dict(ASSEMBLE, imax_down=1e-3))], run_dir, 1, progress.Progress())
     assert "A-1: n was 100, now 200" in again["A-1"]

@@ -9,7 +9,7 @@ import shutil
 import numpy as np
 import pytest
 
-from analysis import moduli, runner
+from analysis import moduli
 from analysis.readers import read_summary
 from analysis.state import Contacts, Grains, Material, load_state, replicate
 from conftest import fcc_positions
@@ -308,8 +308,6 @@ def test_the_analysis_writes_the_moduli_into_the_summary_of_a_deck_run(tmp_path,
         assert 0 < row["G"] < row["GV"] and 0 < row["B"] <= row["BV"]
         assert row["phi"] == pytest.approx(float(states[row["state"]]["summary_phi"]))    # the rest as written
     assert (tmp_path / "run" / "summary.tsv").read_text().startswith(before.splitlines()[0] + "\tB\tG\tBV\tGV\n")
-    # the drivers' reader takes the table with the new columns (it selects by name)
-    assert len(runner.read_summary(os.path.join(run, "summary.tsv"))) == 15
     # a second analysis replaces the columns, it does not add them again
     assert main([run, "--out", str(tmp_path / "out"), "--only", "fig14_moduli_pressure"]) == 0
     assert (tmp_path / "run" / "summary.tsv").read_text().splitlines()[0].count("\tB\t") == 1

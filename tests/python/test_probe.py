@@ -6,13 +6,13 @@ import os
 
 import pytest
 
-from analysis import probe, runner
+from analysis import paths, probe
 from analysis.state import Material
 from test_decks import LMP, deck
 
 pytestmark = pytest.mark.skipif(not LMP, reason="ISOPACK_LMP is not set: run through ./isopack test, or "
                                 "eval \"$(./isopack env)\" first")
-START = os.path.join(runner.root_dir(), "tests", "python", "fixtures", "decompression-D200", "states",
+START = os.path.join(paths.root_dir(), "tests", "python", "fixtures", "decompression-D200", "states",
                      "D-1-05-down.restart")
 
 

@@ -12,7 +12,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from analysis import runner
+from analysis import launch
 
 LMP = os.environ.get("ISOPACK_LMP")
 pytestmark = pytest.mark.skipif(not LMP, reason="ISOPACK_LMP is not set: run through ./isopack test, or "
@@ -45,7 +45,7 @@ write_dump all local {out}.contacts c_cl[5] c_cl[6] c_cl[7] modify format float 
 def state(tmp_path_factory):
     """A frictional state of 72 beads at 10 kPa (protocol A's assembly with mu 0.3)."""
     run_dir = str(tmp_path_factory.mktemp("restart-history"))
-    command = runner.deck_command("assemble.lmp", dict(QUICK, protocol="A", n=N_BEADS, seed=3, mu_assemble=0.3,
+    command = launch.deck_command("assemble.lmp", dict(QUICK, protocol="A", n=N_BEADS, seed=3, mu_assemble=0.3,
                                                        dir=run_dir), os.path.join(run_dir, "assemble.log"))
     result = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stdout + result.stderr
@@ -56,7 +56,7 @@ def lammps(directory, name, text, ranks):
     deck = os.path.join(directory, name + ".lmp")
     with open(deck, "w") as handle:
         handle.write(text)
-    command = runner.mpi_prefix(ranks) + [LMP, "-in", deck, "-log", os.path.join(directory, name + ".log"),
+    command = launch.mpi_prefix(ranks) + [LMP, "-in", deck, "-log", os.path.join(directory, name + ".log"),
                                           "-screen", "none"]
     result = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, f"{name}: {result.stdout}{result.stderr}"

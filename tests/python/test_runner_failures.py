@@ -6,7 +6,7 @@ import stat
 
 import pytest
 
-from analysis import runner
+from analysis import launch, progress
 
 # What `srun --exclusive --ntasks 2 lmp` printed on stderr inside a Slurm 22.05 allocation (Debian 12,
 # Open MPI 4.1.4 without Slurm's PMI), shortened: the same banner once per rank, "[host:pid]" prefixes.
@@ -35,8 +35,8 @@ def failing_launcher(tmp_path, monkeypatch, stderr_text, stdout_text=""):
     monkeypatch.setenv("MPI_LAUNCHER", f"{launcher} --ntasks")
     monkeypatch.setenv("ISOPACK_LMP", "/bin/true")
     log = os.path.join(tmp_path, "A-1-assemble-1.log")
-    with pytest.raises(runner.RunError) as failure:
-        runner.run_deck("assemble.lmp", {}, log, "A-1", runner.Progress(quiet_thermo=True), ranks=2)
+    with pytest.raises(launch.RunError) as failure:
+        launch.run_deck("assemble.lmp", {}, log, "A-1", progress.Progress(quiet_thermo=True), ranks=2)
     return str(failure.value), log
 
 
@@ -71,7 +71,7 @@ def test_a_silent_failure_shows_the_last_screen_lines(tmp_path, monkeypatch):
 
 def test_samples_run_at_once_are_not_bound_to_the_same_cores(monkeypatch):
     monkeypatch.delenv("MPI_LAUNCHER", raising=False)
-    command = runner.mpi_prefix(2)
+    command = launch.mpi_prefix(2)
     assert command[:3] == ["mpirun", "-np", "2"]
     assert command[command.index("--bind-to") + 1] == "none"
-    assert runner.mpi_prefix(1) == []
+    assert launch.mpi_prefix(1) == []

@@ -7,7 +7,7 @@ import os
 
 import pytest
 
-from analysis import demo, runner, runrecord, study, sweep
+from analysis import demo, drivers, progress, runner, runrecord, study, summary, sweep
 
 
 @pytest.fixture(autouse=True)
@@ -21,7 +21,7 @@ def recorded_demo(run_dir, argv):
     """run_dir as a demo with these arguments would have recorded it."""
     args = demo.parse(argv + ["--out", run_dir])
     jobs = demo.demo_jobs(args.series, args.n, args.pmax)
-    runrecord.write(run_dir, jobs, {"thermo_every": 20000}, runner.command_line("demo", argv + ["--out", run_dir]))
+    runrecord.write(run_dir, jobs, {"thermo_every": 20000}, drivers.command_line("demo", argv + ["--out", run_dir]))
 
 
 def written(run_dir):
@@ -121,11 +121,11 @@ def test_run_jobs_refuses_without_running_or_writing(tmp_path):
     run_dir = str(tmp_path / "R")
     recorded_demo(run_dir, ["--n", "100", "--series", "A", "D"])
     jobs = demo.demo_jobs(["A", "D"], 100, 1e6)
-    failures = runner.run_jobs(jobs, run_dir, 1, runner.Progress(quiet_thermo=True), common={"thermo_every": 20000})
+    failures = runner.run_jobs(jobs, run_dir, 1, progress.Progress(quiet_thermo=True), common={"thermo_every": 20000})
     assert sorted(failures) == ["A-1", "D-1"]
     assert "A-1: pmax was 1e+08, now 1e+06" in failures["A-1"] and "not run" in failures["D-1"]
     assert written(run_dir) == ["run.json"]
-    failures = runner.run_jobs(demo.demo_jobs(["A"], 100, 1e8), run_dir, 1, runner.Progress(),
+    failures = runner.run_jobs(demo.demo_jobs(["A"], 100, 1e8), run_dir, 1, progress.Progress(),
                                common={"zeeta": "0.3"})
     assert "unknown variable 'zeeta'" in failures["A-1"] and written(run_dir) == ["run.json"]
 
@@ -139,11 +139,11 @@ def legacy_directory(run_dir, n=100, mu=0.3, top=1e8):
         if pressure > top:
             break
         stem = f"A-1-{index:02d}-{leg}"
-        row = dict.fromkeys(runner.SUMMARY_COLUMNS, "0")
+        row = dict.fromkeys(summary.SUMMARY_COLUMNS, "0")
         row.update(series="A", sample="1", leg=leg, P=f"{pressure:.10g}", state=stem, E="7e+10", nu="0.3",
                    mu="0" if leg == "assemble" else str(mu), diameter="0.001", density="2500")
         with open(os.path.join(states, stem + ".row"), "w") as handle:
-            handle.write("\t".join(row[c] for c in runner.SUMMARY_COLUMNS) + "\n")
+            handle.write("\t".join(row[c] for c in summary.SUMMARY_COLUMNS) + "\n")
         with open(os.path.join(states, stem + ".grains"), "w") as handle:
             handle.write(f"ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{n}\n")
 

@@ -5,7 +5,7 @@ import os
 import numpy as np
 import pytest
 
-from analysis import cli, runner
+from analysis import cli, readers
 from analysis.dataset import jobs_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -14,7 +14,7 @@ BUDGET_BYTES = 40e6
 
 
 def dataset_rows():
-    return runner.read_summary(os.path.join(DATASET, "summary.tsv"))
+    return readers.read_summary(DATASET)
 
 
 def test_every_state_has_its_file_and_no_dump_is_kept():

@@ -1,0 +1,73 @@
+"""What the drivers (demo, study) share around run_jobs: their last arguments and checks, the
+command for the run's record, and their closing lines (summary, analysis, cycle landmarks)."""
+import math
+import os
+import shlex
+import subprocess
+import sys
+
+from . import runrecord
+from .landmarks import comparison_with_paper
+from .paths import root_dir
+from .readers import read_summary
+from .runner import job_problems
+
+
+def parse_driver_arguments(parser, argv):
+    """The drivers' last arguments, then their arguments parsed and their counts and pressure
+    checked (argparse exits with status 2 on the first wrong one)."""
+    parser.add_argument("--allow-changed-code", action="store_true",
+                        help="continue a run directory although the decks or the plugin's sources changed since it "
+                             "was recorded (doc/study.md, \"Resuming\")")
+    args = parser.parse_args(argv)
+    check_counts(parser, args)
+    return args
+
+
+def check_counts(parser, args):
+    """The drivers' counts and pressure (argparse exits with status 2 on the first wrong one)."""
+    for name, least in (("n", 2), ("samples", 1), ("jobs", 1), ("ranks", 1)):
+        value = getattr(args, name, None)
+        if value is not None and value < least:
+            parser.error(f"--{name} must be an integer >= {least}, got {value}")
+    pmax = getattr(args, "pmax", None)
+    if pmax is not None and not (math.isfinite(pmax) and pmax > 0):
+        parser.error(f"--pmax must be a pressure > 0 in Pa, got {pmax}")
+
+
+def command_line(driver, argv):
+    """The driver's command as a user types it, for the run's record."""
+    return shlex.join(["./isopack", driver] + list(argv))
+
+
+def refused(label, run_dir, jobs, common=None, allow_changed_code=False, driver="the driver"):
+    """The drivers' checks before anything is written: the jobs' parameters, then whether run_dir
+    holds another run. Prints what is wrong and returns True if the command must stop."""
+    problems = job_problems(jobs, common)
+    for message in problems:
+        print(f"{label}: {message}", file=sys.stderr)
+    if problems:
+        return True
+    differences = runrecord.check(run_dir, jobs, common, allow_changed_code)
+    if differences:
+        print(f"{label}: " + runrecord.refusal(run_dir, differences, driver), file=sys.stderr)
+    return bool(differences)
+
+
+def run_analysis(label, run_dir):
+    """The analysis package's command line on the run (analysis/cli.py), in a process of its own."""
+    result = subprocess.run([sys.executable, "-m", "analysis", run_dir], cwd=root_dir())
+    if result.returncode != 0:
+        print(f"{label}: the analysis stopped with status {result.returncode} (the summary is complete)")
+
+
+def finish(label, run_dir, failures, analyse=False):
+    """Closing lines of a driver: the summary, the analysis if asked, the comparison with Table I."""
+    rows = read_summary(run_dir, allow_empty=True)
+    print(f"{label}: {len(rows)} states in {os.path.join(run_dir, 'summary.tsv')}")
+    if analyse:
+        run_analysis(label, run_dir)
+    print("\n".join(comparison_with_paper(rows)))
+    for name, message in failures.items():
+        print(f"{label}: {name} failed: {message}", file=sys.stderr)
+    return 1 if failures else 0

@@ -1,0 +1,77 @@
+"""The cycle landmarks the drivers print at the end of a run and the report repeats: a run's summary
+rows (as compute packing wrote them, not recomputed) next to paper II's Table I and section III B."""
+import numpy as np
+
+from .cycles import format_samples
+from .reference import CYCLE, TABLE_COLUMNS, TABLE_I
+
+DIGITS = {"phi": 4, "zstar": 3, "x0": 3, "Z2": 2, "M1": 3, "M2": 3}
+WIDTHS = (22, 20, 20, 14, 14, 14)    # of the columns TABLE_COLUMNS
+
+
+def comparison_with_paper(rows):
+    """Lines comparing a run's summary rows with Table I and section III B of paper II."""
+    series_names = sorted({row["series"] for row in rows}, key=lambda s: (len(s), s))
+    lines = ["Assembled states (mean ± sd over samples; paper II Table I in brackets):",
+             f"  {'series':6} {'n':>2} {'phi':>22} {'z*':>20} {'x0':>20} {'Z2':>14} {'M1':>14} {'M2':>14}"]
+    for name in series_names:
+        assembled = [row for row in rows if row["series"] == name and row["leg"] == "assemble"]
+        if assembled:
+            lines.append(_assembled_line(name, assembled))
+    lines.append("Along the cycle (paper II section III B in brackets):")
+    for name in series_names:
+        lines.extend(_cycle_lines(name, [row for row in rows if row["series"] == name]))
+    broken = [row["state"] for row in rows if isinstance(row.get("broken_steps"), float) and row["broken_steps"] > 0]
+    lines.append(f"States whose contact network broke on the way (cycle.lmp, broken_steps > 0): "
+                 f"{', '.join(broken) if broken else 'none'}")
+    unconverged = [row["state"] for row in rows if row.get("equilibrated") != 1.0]
+    lines.append(f"States not equilibrated within the step limit: {', '.join(unconverged) if unconverged else 'none'}")
+    return lines
+
+
+def _assembled_line(name, assembled):
+    """One series' assembled states, the paper's value of its protocol (A1M: A's) in brackets."""
+    paper = TABLE_I.get(name) or TABLE_I.get(name[:1], {})
+    cells = []
+    for key in TABLE_COLUMNS:
+        ref = f" [{paper[key][0]:.{DIGITS[key]}f}]" if key in paper else ""
+        cells.append(format_samples([row[key] for row in assembled], DIGITS[key]) + ref)
+    return f"  {name:6} {len(assembled):>2} " + " ".join(f"{c:>{w}}" for c, w in zip(cells, WIDTHS))
+
+
+def _cycle_lines(name, rows):
+    samples = sorted({int(row["sample"]) for row in rows})
+    top, after, dphi, x0_top = [], [], [], []
+    top_pressure = max((row["P"] for row in rows), default=None)
+    for sample in samples:
+        mine = [row for row in rows if int(row["sample"]) == sample]
+        start = [row for row in mine if row["leg"] == "assemble"]
+        end = [row for row in mine if row["leg"] == "down"]
+        peak = [row for row in mine if row["leg"] == "up" and row["P"] == top_pressure]
+        if peak:
+            top.append(peak[0]["zstar"])
+            x0_top.append(peak[0]["x0"])
+        if start and end and end[-1]["P"] == start[0]["P"]:
+            after.append(end[-1]["zstar"])
+            dphi.append(end[-1]["phi"] - start[0]["phi"])
+    if not (top or after):
+        return []
+    at_max = top_pressure >= CYCLE["max_pressure"]    # the paper's numbers at the top are at 100 MPa
+    ref_top = CYCLE["zstar_at_max"].get(name)
+    ref_after = CYCLE["zstar_after_cycle"].get(name)
+    text = f"  {name:6} at {top_pressure:.3g} Pa: z* {format_samples(top, 3)}"
+    text += f" [{ref_top}]" if ref_top and at_max else ""
+    text += f", x0 {format_samples(x0_top, 3)}" + (" [~0]" if name in CYCLE["x0_vanishes_at_max"] and at_max else "")
+    text += f"; after the cycle: z* {format_samples(after, 3)}" + (f" [{ref_after}]" if ref_after else "")
+    text += _phi_change(dphi)
+    bound = CYCLE["phi_change_after_cycle_bound"]
+    text += f" [|.| < {bound:.0e}]".replace("e-0", "e-") if name in CYCLE["phi_change_bounded"] else ""
+    return [text]
+
+
+def _phi_change(dphi):
+    """', phi change <mean> ± <sd>' over the samples back at their start pressure ('' for none)."""
+    if not dphi:
+        return ""
+    text = f", phi change {np.mean(dphi):+.1e}"
+    return text + (f" ± {np.std(dphi, ddof=1):.1e}" if len(dphi) > 1 else "")

@@ -1,0 +1,51 @@
+"""Progress of running decks: LAMMPS's screen lines, one line per event, prefixed by the job."""
+import sys
+import threading
+import time
+
+THERMO_FIELDS = ("step", "P", "phi", "z", "stress_error", "force", "energy", "settled")
+
+
+def parse_thermo(line):
+    """A progress line of system.lmp's thermo_style, as a dict, or None."""
+    parts = line.split()
+    if len(parts) != len(THERMO_FIELDS):
+        return None
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        return None
+    return dict(zip(THERMO_FIELDS, values))
+
+
+def describe_thermo(values):
+    return (f"step {int(values['step'])}: P {values['P']:.3g} Pa, phi {values['phi']:.5f}, z {values['z']:.2f}, "
+            f"far from equilibrium by: stress {values['stress_error']:.1e}, force {values['force']:.1e}, "
+            f"energy {values['energy']:.1e}")
+
+
+class Progress:
+    """Prints one line per event, prefixed by the job, from several threads."""
+
+    def __init__(self, stream=sys.stdout, quiet_thermo=False):
+        self.stream = stream
+        self.quiet_thermo = quiet_thermo
+        self.lock = threading.Lock()
+        self.start = time.time()
+
+    def say(self, job, text):
+        with self.lock:
+            elapsed = time.time() - self.start
+            self.stream.write(f"[{elapsed:7.0f} s] {job:>8}: {text}\n")
+            self.stream.flush()
+
+    def line(self, job, line):
+        """One line of LAMMPS's screen output."""
+        if line.startswith("WARNING: New thermo_style"):
+            return    # protocol C changes the progress line and back
+        if line.startswith(("STATE ", "LEVEL ", "WARNING", "ERROR", "ASSEMBLED", "CYCLE DONE")):
+            self.say(job, line.strip())
+            return
+        values = parse_thermo(line)
+        if values is not None and not self.quiet_thermo:
+            self.say(job, describe_thermo(values))
