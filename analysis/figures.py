@@ -10,6 +10,7 @@ import numpy as np                 # noqa: E402
 
 from . import curves               # noqa: E402
 from .reference import TABLE_I     # noqa: E402
+from .structure import rescaled_gap    # noqa: E402
 
 STYLE = {"A": ("tab:red", "x"), "B": ("tab:blue", "*"), "C": ("black", "s"), "D": ("tab:green", "s"),
          "A0": ("tab:red", "o")}
@@ -197,7 +198,7 @@ def _gap_figure(analysis, out_dir, stem, attribute, label, title):
     for ax, series in zip(axes[0], names):
         for pressure in curves.loading_pressures(analysis, series):
             z, phi, phi0 = curves.mean_profile(analysis, series, pressure, attribute)
-            ax.plot((phi / phi0) ** (1.0 / 3.0) * (1.0 + h) - 1.0, z, label=f"{pressure / 1e3:g} kPa")
+            ax.plot(rescaled_gap(h, phi, phi0, 1.0), z, label=f"{pressure / 1e3:g} kPa")
         ax.set_xlabel(r"$h^*/a = (\Phi/\Phi_0)^{1/3}(1 + h/a) - 1$")
         ax.set_ylabel(f"{label}, series {series}")
         ax.set_xlim(0.0, h[-1])

@@ -121,12 +121,3 @@ def state_metrics(grains, contacts, material, pressure=None, threshold=None):
 
 def rattler_mask(grains, contacts, threshold):
     return coordination(grains, force_carrying(contacts, threshold))[3]
-
-
-def force_distribution(contacts, threshold, bins):
-    """P(f), f = N/<N>, over force-carrying contacts, as a normalised density on `bins` edges."""
-    normal = force_carrying(contacts, threshold).normal_force
-    if len(normal) == 0:
-        return np.full(len(bins) - 1, np.nan)
-    density, _ = np.histogram(normal / np.mean(normal), bins=bins, density=False)
-    return density / (len(normal) * np.diff(bins))
