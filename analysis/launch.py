@@ -23,20 +23,16 @@ def lmp_executable():
     return lmp
 
 
+# tools/mpi-prefix holds the mpirun flags for every caller, bash and Python; it travels with this package
+MPI_PREFIX = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "tools", "mpi-prefix")
+
+
 def mpi_prefix(ranks):
-    """mpirun in front of lmp for `ranks` > 1 (MPI_LAUNCHER overrides, e.g. 'srun -n')."""
-    if ranks <= 1:
-        return []
-    launcher = os.environ.get("MPI_LAUNCHER")
-    if launcher:
-        return shlex.split(launcher) + [str(ranks)]
-    extra = ["--allow-run-as-root"] if os.geteuid() == 0 else []
-    if ranks > (os.cpu_count() or 1) and not os.environ.get("SLURM_JOB_ID"):
-        extra.append("--oversubscribe")
-    # Open MPI binds each mpirun's ranks to cores from core 0 on: samples run at once (--jobs) would
-    # all share the first cores of the node. Leave the placement to the kernel.
-    extra += ["--bind-to", "none"]
-    return ["mpirun", "-np", str(ranks)] + extra + ["-x", "LAMMPS_PLUGIN_PATH", "-x", "LD_LIBRARY_PATH"]
+    """The words in front of lmp for `ranks` ranks: mpirun and its flags, MPI_LAUNCHER's if set, none for 1."""
+    result = subprocess.run([MPI_PREFIX, str(ranks)], capture_output=True, text=True)
+    if result.returncode != 0:
+        raise RunError(f"{MPI_PREFIX} {ranks}: {result.stderr.strip()}")
+    return result.stdout.split("\n")[:-1]
 
 
 def snapshot_decks(run_dir):

@@ -22,12 +22,11 @@ PYTHON=/usr/bin/python3
 
 eval "$("$ROOT/isopack" env)"
 LOGS=$OUT/logs-${ISOPACK_LAMMPS_VERSION:-own}
-mpi=(mpirun -x LAMMPS_PLUGIN_PATH -x LD_LIBRARY_PATH)
-[ "$(id -u)" -eq 0 ] && mpi+=(--allow-run-as-root)
 lmp_np() {    # lmp_np N ARGS...
-  local np=$1
+  local launch
+  mapfile -t launch < <("$ROOT/tools/mpi-prefix" "$1")    # mpirun and its flags, none for 1 rank
   shift
-  if [ "$np" -eq 1 ]; then "$ISOPACK_LMP" "$@"; else "${mpi[@]}" -np "$np" "$ISOPACK_LMP" "$@"; fi
+  "${launch[@]}" "$ISOPACK_LMP" "$@"
 }
 
 mkdir -p "$LOGS"

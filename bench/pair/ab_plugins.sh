@@ -32,11 +32,7 @@ OUT=$ISOPACK_BUILD_DIR/bench-pair
 [ -f "$OUT/packing.data" ] || { echo "run bench/bench_pair.sh first (it makes $OUT/packing.data)" >&2; exit 1; }
 
 eval "$("$ROOT/isopack" env)"
-launch=()
-if [ "$RANKS" -gt 1 ]; then
-  launch=(mpirun -np "$RANKS" -x LAMMPS_PLUGIN_PATH -x LD_LIBRARY_PATH)
-  [ "$(id -u)" -eq 0 ] && launch+=(--allow-run-as-root)
-fi
+mapfile -t launch < <("$ROOT/tools/mpi-prefix" "$RANKS")    # mpirun and its flags, none for 1 rank
 vars=(-var data "$OUT/packing.data" -var steps "$STEPS" -var style_file "$HERE/style_mindlin.lmp")
 while IFS='=' read -r name value; do vars+=(-var "$name" "$value"); done \
   < <(/usr/bin/python3 "$HERE/bench_pair.py" coefficients "$OUT/packing.data")

@@ -12,6 +12,7 @@ import subprocess
 import numpy as np
 import pytest
 
+from analysis.launch import mpi_prefix
 from analysis.metrics import state_metrics
 from analysis.readers import read_dump, read_summary, state_paths
 from analysis.state import Material, load_state
@@ -26,13 +27,10 @@ def lammps_command(ranks):
     lmp = os.environ.get("ISOPACK_LMP")
     if not lmp or not os.path.exists(lmp):
         pytest.skip("ISOPACK_LMP not set: run through ./isopack test or eval \"$(./isopack env)\"")
-    if ranks == 1:
-        return [lmp]
-    mpirun = shutil.which("mpirun")
-    if not mpirun:
-        pytest.skip("mpirun not found")
-    extra = ["--allow-run-as-root"] if os.geteuid() == 0 else []
-    return [mpirun, *extra, "-np", str(ranks), "-x", "LAMMPS_PLUGIN_PATH", "-x", "LD_LIBRARY_PATH", lmp]
+    prefix = mpi_prefix(ranks)
+    if prefix and not shutil.which(prefix[0]):
+        pytest.skip(f"{prefix[0]} not found")
+    return prefix + [lmp]
 
 
 def write_data(path, grains_dump):
