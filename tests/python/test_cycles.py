@@ -1,6 +1,7 @@
 """Cycle quantities: branches, Delta Phi_irr, the energy balance of eq. (14), homogeneous shrinking."""
 import numpy as np
 import pytest
+from scipy.integrate import trapezoid
 
 from analysis.cycles import (branches, closing_gap, energy_balance, homogeneous_prediction,
                              irreversible_compaction, pair_set, sample_average)
@@ -33,11 +34,32 @@ def test_eq14_equals_work_of_the_pressure_plus_potential_energy():
     down = [{"P": p, "phi": f, "wtilde": 0.0} for p, f in zip(pressures[::-1], phi_down[::-1])]
     balance = energy_balance(up, down, MODULUS)
     volume_up, volume_down = np.pi / 6 / phi_up, np.pi / 6 / phi_down    # per grain, units a^3
-    work = -(np.trapz(pressures, volume_up) - np.trapz(pressures, volume_down)) / MODULUS
+    work = -(trapezoid(pressures, volume_up) - trapezoid(pressures, volume_down)) / MODULUS
     potential = p0 * (volume_down[0] - volume_up[0]) / MODULUS
     assert balance["dw_potential"] == pytest.approx(potential, rel=1e-12)
     assert balance["dw_ext"] == pytest.approx(work + potential, rel=1e-4)
-    assert balance["dissipated"] == pytest.approx(balance["dw_ext"] - potential, rel=1e-12)
+
+
+def test_energy_balance_of_a_cycle_with_a_closed_form():
+    """Branches symmetric about a constant Phi_m, Delta Phi_irr falling linearly to 0 at the top: the
+    trapezoids are exact on any pressure grid, Delta w~_ext = (pi/6) dphi0 (Pmax - P0) / (2 E~ Phi_m^2);
+    the potential energy is (pi/6)(P0/E~)(1/Phi_end - 1/Phi_start), and what was dissipated is Delta w~_ext
+    less it and the change of elastic energy between the end states."""
+    p0, p_max, phi_m, dphi0, w_start, w_end = 1e4, 1e8, 0.62, 2e-3, 1e-6, 3e-6
+    # uneven steps, as in a cycle; 4 significant digits, as the branches match pressures (pressure_key)
+    pressures = np.array([1e4, 2e4, 5e4, 1e5, 3e5, 1e6, 4e6, 1e7, 2.5e7, 1e8])
+    dphi = dphi0 * (p_max - pressures) / (p_max - p0)
+    up = [{"P": p, "phi": phi_m - d / 2, "wtilde": 5e-6} for p, d in zip(pressures, dphi)]
+    down = [{"P": p, "phi": phi_m + d / 2, "wtilde": 5e-6} for p, d in zip(pressures[::-1], dphi[::-1])]
+    up[0]["wtilde"], down[-1]["wtilde"] = w_start, w_end
+    balance = energy_balance(up, down, MODULUS)
+    fed = np.pi / 6 * dphi0 * (p_max - p0) / 2 / (MODULUS * phi_m ** 2)
+    potential = np.pi / 6 * p0 / MODULUS * (1 / (phi_m + dphi0 / 2) - 1 / (phi_m - dphi0 / 2))
+    assert balance["dw_ext"] == pytest.approx(fed, rel=1e-9)
+    assert balance["dw_elastic"] == pytest.approx(w_end - w_start, rel=1e-12)
+    assert balance["dw_potential"] == pytest.approx(potential, rel=1e-9)
+    assert balance["dissipated"] == pytest.approx(fed - (w_end - w_start) - potential, rel=1e-9)
+    assert balance["dphi_cycle"] == pytest.approx(dphi0, rel=1e-9)
 
 
 def simple_cubic(cells, spacing, diameter):

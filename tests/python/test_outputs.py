@@ -5,7 +5,6 @@ import os
 import pytest
 
 from analysis.figures import FIGURES
-from analysis.reference import TABLE_I
 
 
 @pytest.mark.parametrize("stem", sorted(FIGURES))
@@ -30,8 +29,15 @@ def test_table_one_has_the_run_next_to_the_paper(analysed_fixture, fixture_run):
         rows = list(csv.DictReader(handle))
     sources = [(r["series"], r["source"]) for r in rows]
     assert sources == [("A", "this run"), ("A", "paper II"), ("A0", "this run"), ("A0", "paper II")]
-    paper = rows[1]
-    assert float(paper["phi"]) == TABLE_I["A"]["phi"][0] and float(paper["zstar_std"]) == TABLE_I["A"]["zstar"][1]
+    # the paper's row of A (and of A0, which starts from A's state), typed again from paper II's Table I
+    for paper in (rows[1], rows[3]):
+        assert [float(paper[name]) for name in ("P", "phi", "phi_std", "zstar", "zstar_std", "x0", "x0_std", "Z2",
+                                                "M1", "M2")] == [1e4, 0.6370, 0.0002, 6.074, 0.0015, 0.013, 0.002,
+                                                                 1.53, 0.0, 0.0]
+        assert paper["Z2_std"] == paper["M1_std"] == paper["M2_std"] == ""    # the paper gives none
+    with open(os.path.join(analysed_fixture, "table1.md")) as handle:
+        assert "| A | paper II | 5 | 10 | 0.6370 ± 0.0002 | 6.074 ± 0.002 | 1.30 ± 0.20 | 1.530 | 0.000 | 0.000 |\n" \
+            in handle.read()
     run = rows[0]
     assert run["samples"] == "2"
     with open(os.path.join(fixture_run, "summary.tsv")) as handle:
