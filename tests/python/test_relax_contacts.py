@@ -3,7 +3,9 @@
 state 05) loaded by 2 % with cycle.lmp. Every scheme keeps the force-carrying contact set of `paper`,
 and its contact forces are those of `paper` within 1 % of the mean normal force. Measured: ζ = 0.3
 (the paper's own scale of an immaterial change) 0.2 %, Cundall 0.2 %, FIRE 0.6 % with 3 of 410
-contacts sliding where paper has none: FIRE reaches a slightly different frictional equilibrium."""
+contacts sliding where paper has none: FIRE reaches a slightly different frictional equilibrium.
+The time step is not a dynamics: with dtfrac 0.15 instead of 0.05 (a third of the steps) the forces
+are paper's within 1e-4 of the mean force (measured 3e-5)."""
 import os
 
 import numpy as np
@@ -61,3 +63,10 @@ def test_a_step_without_rearrangement_keeps_every_contact_force(paper, tmp_path,
     other = step_contacts(tmp_path, "other", **scheme)
     assert carrying(other) == carrying(paper)
     assert largest_force_difference(paper, other) < 0.01
+
+
+@pytest.mark.parametrize("dtfrac", [0.025, 0.15])
+def test_the_time_step_changes_no_contact_force(paper, tmp_path, dtfrac):
+    other = step_contacts(tmp_path, "dt", dtfrac=dtfrac)
+    assert carrying(other) == carrying(paper)
+    assert largest_force_difference(paper, other) < 1e-4
