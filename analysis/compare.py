@@ -16,22 +16,21 @@ summary prints that expectation next to the count.
 import argparse
 import math
 import os
-import re
 import sys
 
 import numpy as np
 
 from .readers import read_summary
+from .summary import STEM
 
 QUANTITIES = ("phi", "zstar", "x0", "Z2", "M1", "M2")
 DIGITS = {"phi": 5, "zstar": 3, "x0": 4, "Z2": 3, "M1": 4, "M2": 4, "dphi": 6, "steps": 0}
-STATE_NAME = re.compile(r"^(?P<series>[^-]+)-(?P<sample>\d+)-(?P<index>\d+)-(?P<leg>\w+)$")
 CHANCE = 0.0455    # P(|z| > 2) for a normal variable
 
 
 def state_key(name):
     """'A-3-05-up' -> ('A', '05-up'): the same state of every sample."""
-    match = STATE_NAME.match(name)
+    match = STEM.match(name)
     if not match:
         raise ValueError(f"state name '{name}' is not SERIES-SAMPLE-INDEX-LEG")
     return match["series"], f"{match['index']}-{match['leg']}"
