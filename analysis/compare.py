@@ -1,6 +1,7 @@
 """Does a relaxation scheme change the states? (issue 13, item 6; doc/validation.md, "Relaxation schemes").
 
     python3 -m analysis.compare REF RUN [RUN ...] [--scale RUN ...] [--series A D ...] [--states]
+    python3 -m analysis.compare REF RUN [RUN ...] --contacts STATE
 
 REF and every RUN are run directories of the same study (same beads, seeds, series) made with
 different deck variables, e.g. `./isopack study ... --var relax fire`. State by state (series, index
@@ -12,6 +13,11 @@ a way the paper holds immaterial (ζ 0.7 → 0.3, halved caps): a RUN's differen
 when no larger than the largest |difference| of a scale run at that state. A scheme passes when its
 differences are both (issue 13). With many states some 5 % exceed 2 standard errors by chance; the
 summary prints that expectation next to the count.
+
+With --contacts, one state of one sample contact by contact (a step without rearrangement, where the
+same contacts carry the force): the force-carrying contacts (N above tol_force P a², P the state's
+pressure) that only one run has, the largest |N - N_ref| and |T - T_ref| over the contacts of both in
+units of the reference's mean normal force, and the sliding contacts of each.
 """
 import argparse
 import math
@@ -20,7 +26,7 @@ import sys
 
 import numpy as np
 
-from .readers import read_summary
+from .readers import read_dump, read_summary, state_paths
 from .summary import STEM
 
 QUANTITIES = ("phi", "zstar", "x0", "Z2", "M1", "M2")
@@ -157,6 +163,47 @@ def state_lines(rows):
     return lines
 
 
+def read_contacts(run_dir, state):
+    """{(smaller id, larger id): (N, T vector, sliding)} of a state's contacts."""
+    dump = read_dump(state_paths(run_dir, state)[1], ("id1", "id2", "N", "Tx", "Ty", "Tz", "sliding"))
+    column = dump.column
+    ids = np.sort(np.column_stack([column("id1"), column("id2")]).astype(int), axis=1)
+    tangential = np.column_stack([column("Tx"), column("Ty"), column("Tz")])
+    return {tuple(pair): (n, t, s) for pair, n, t, s in zip(ids, column("N"), tangential, column("sliding"))}
+
+
+def contact_difference(reference, other, carrying_force):
+    """(force-carrying contacts in only one of the two, largest |dN| and |dT| over the contacts of both
+    in units of the reference's mean N, sliding contacts of the other)."""
+    def carrying(contacts):
+        return {pair for pair, (n, _, _) in contacts.items() if n > carrying_force}
+    common = sorted(set(reference) & set(other))
+    mean_normal = np.mean([reference[c][0] for c in common])
+    normal = max(abs(reference[c][0] - other[c][0]) for c in common) / mean_normal
+    tangential = max(np.linalg.norm(reference[c][1] - other[c][1]) for c in common) / mean_normal
+    sliding = int(sum(s for _, _, s in other.values()))
+    return len(carrying(reference) ^ carrying(other)), normal, tangential, sliding
+
+
+def contact_lines(reference_dir, run_dirs, state, tol_force=1e-4):
+    rows = [r for r in read_summary(reference_dir) if r["state"] == state]
+    if not rows:
+        raise ValueError(f"{reference_dir}: no state {state} in summary.tsv")
+    carrying_force = tol_force * rows[0]["P"] * rows[0]["diameter"] ** 2
+    reference = read_contacts(reference_dir, state)
+    lines = [f"{state}, contact by contact against {reference_dir} ({len(reference)} contacts, "
+             f"{int(sum(s for _, _, s in reference.values()))} sliding):",
+             "| run | steps | force-carrying contacts not in both | max abs(dN) / mean N | max abs(dT) / mean N | sliding |",
+             "|---|---|---|---|---|---|"]
+    for run_dir in run_dirs:
+        steps = [r["steps"] for r in read_summary(run_dir) if r["state"] == state]
+        differ, normal, tangential, sliding = contact_difference(reference, read_contacts(run_dir, state),
+                                                                 carrying_force)
+        lines.append(f"| {run_dir} | {int(steps[0]) if steps else '-'} | {differ} | {normal:.1e} | "
+                     f"{tangential:.1e} | {sliding} |")
+    return lines
+
+
 def parse(argv):
     parser = argparse.ArgumentParser(prog="python3 -m analysis.compare", description=__doc__.split("\n\n")[0])
     parser.add_argument("reference", help="run directory of the reference (relax paper)")
@@ -165,6 +212,7 @@ def parse(argv):
                         "immaterially (zeta 0.3, halved caps): the scale of an acceptable difference")
     parser.add_argument("--series", nargs="*", help="only these series")
     parser.add_argument("--states", action="store_true", help="also every state's row")
+    parser.add_argument("--contacts", metavar="STATE", help="compare this state contact by contact instead")
     return parser.parse_args(argv)
 
 
@@ -174,6 +222,9 @@ def main(argv=None):
         if not os.path.isdir(path):
             print(f"compare: {path}: not a run directory", file=sys.stderr)
             return 2
+    if args.contacts:
+        print("\n".join(contact_lines(args.reference, args.runs, args.contacts)))
+        return 0
     reference = values_by_state(args.reference, args.series)
     scales = [values_by_state(path, args.series) for path in args.scale]
     for path in args.scale:

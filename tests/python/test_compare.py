@@ -81,3 +81,14 @@ def test_state_names_that_are_not_the_decks_are_refused():
     assert compare.state_key("A0-3-12-down") == ("A0", "12-down")
     with pytest.raises(ValueError, match="SERIES-SAMPLE-INDEX-LEG"):
         compare.state_key("A-1-up")
+
+
+def test_a_state_against_itself_contact_by_contact_differs_nowhere(fixture_run):
+    contacts = compare.read_contacts(fixture_run, "A-1-01-up")
+    assert compare.contact_difference(contacts, contacts, 0.0)[:3] == (0, 0.0, 0.0)
+    shifted = {pair: (n * 1.01, t, s) for pair, (n, t, s) in contacts.items()}
+    differ, normal, _, _ = compare.contact_difference(contacts, shifted, 0.0)
+    mean = sum(n for n, _, _ in contacts.values()) / len(contacts)
+    assert differ == 0 and normal == pytest.approx(0.01 * max(n for n, _, _ in contacts.values()) / mean)
+    lines = compare.contact_lines(fixture_run, [fixture_run], "A-1-01-up")
+    assert lines[-1].split("|")[3:5] == [" 0 ", " 0.0e+00 "]
