@@ -80,3 +80,24 @@ def test_python_metrics_equal_compute_packing(tmp_path, fixture_run, ranks):
     assert mine["x0"] > 0    # the state has a rattler: the rattler count is tested too
     for index, name in ENTRIES.items():
         assert lammps[index] == pytest.approx(mine[name], rel=1e-8, abs=1e-300), (index, name)
+
+
+def test_the_readme_minimal_deck_runs(tmp_path, fixture_run):
+    """README's "A minimal deck" as printed, on a data file of the fixture's state and for a few steps:
+    its commands and thermo entries exist (Φ, z*, x0 of compute packing are those of the state)."""
+    readme = open(os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(__file__))), "README.md")).read()
+    text = readme.split("## A minimal deck", 1)[1].split("```\n", 2)[1]
+    assert "read_data packing.data" in text and "run 1000000" in text
+    write_data(tmp_path / "packing.data", state_paths(fixture_run, STATE)[0])
+    plugin = "" if os.environ.get("LAMMPS_PLUGIN_PATH") else f"plugin load {os.environ.get('ISOPACK_PLUGIN')}\n"
+    (tmp_path / "in.minimal").write_text(plugin + text.replace("run 1000000", "run 20"))
+    result = subprocess.run(lammps_command(1) + ["-in", "in.minimal", "-log", "none"], cwd=tmp_path,
+                            capture_output=True, text=True, timeout=120)
+    output = result.stdout.splitlines()
+    assert result.returncode == 0, (result.stdout + result.stderr)[-3000:]
+    header = output.index(next(line for line in output if line.split()[:2] == ["Step", "f_cell"]))
+    assert output[header].split() == ["Step", "f_cell", "c_state[1]", "c_state[3]", "c_state[4]"]
+    step, equilibrium, phi, zstar, x0 = map(float, output[header + 1].split())
+    grains, contacts = load_state(fixture_run, STATE)
+    mine = state_metrics(grains, contacts, Material(70e9, 0.3), pressure=1e5)
+    assert (phi, zstar, x0) == pytest.approx((mine["phi"], mine["zstar"], mine["x0"]), rel=1e-6)
