@@ -16,8 +16,9 @@ def comparison_with_paper(rows):
              f"  {'series':6} {'n':>2} {'phi':>22} {'z*':>20} {'x0':>20} {'Z2':>14} {'M1':>14} {'M2':>14}"]
     for name in series_names:
         assembled = [row for row in rows if row["series"] == name and row["leg"] == "assemble"]
-        if assembled:
-            lines.append(_assembled_line(name, assembled))
+        equilibrated = [row for row in assembled if row.get("equilibrated") == 1.0]
+        if equilibrated:
+            lines.append(_assembled_line(name, equilibrated, len(assembled) - len(equilibrated)))
     lines.append("Along the cycle (paper II section III B in brackets):")
     for name in series_names:
         lines.extend(_cycle_lines(name, [row for row in rows if row["series"] == name]))
@@ -29,14 +30,17 @@ def comparison_with_paper(rows):
     return lines
 
 
-def _assembled_line(name, assembled):
-    """One series' assembled states, the paper's value of its protocol (A1M: A's) in brackets."""
+def _assembled_line(name, assembled, left_out=0):
+    """One series' assembled states, the paper's value of its protocol (A1M: A's) in brackets; a state
+    that did not reach equilibrium within the step limit is no state of Table I: the `left_out` of them
+    are counted after the line, not averaged."""
     paper = TABLE_I.get(name) or TABLE_I.get(name[:1], {})
     cells = []
     for key in TABLE_COLUMNS:
         ref = f" [{paper[key][0]:.{DIGITS[key]}f}]" if key in paper else ""
         cells.append(format_samples([row[key] for row in assembled], DIGITS[key]) + ref)
-    return f"  {name:6} {len(assembled):>2} " + " ".join(f"{c:>{w}}" for c, w in zip(cells, WIDTHS))
+    line = f"  {name:6} {len(assembled):>2} " + " ".join(f"{c:>{w}}" for c, w in zip(cells, WIDTHS))
+    return line + (f" (+{left_out} not equilibrated, left out)" if left_out else "")
 
 
 def _cycle_lines(name, rows):

@@ -21,7 +21,11 @@ def table_one(analysis):
     """Rows (series, source, samples, P, {column: (mean, std)}): the run's initial states, then the paper's."""
     rows = []
     for series in analysis.series_names():
-        initial = [sample["up"][0] for sample in analysis.samples_of(series) if sample["up"]]
+        # a state not equilibrated within the step limit is no state of Table I (checks() lists it)
+        initial = [sample["up"][0] for sample in analysis.samples_of(series)
+                   if sample["up"] and sample["up"][0].row.get("equilibrated", 1.0) == 1.0]
+        if not initial:
+            continue
         values = {c: sample_average([s.metrics[c] for s in initial]) for c in TABLE_COLUMNS}
         pressure = float(np.mean([s.row["P"] for s in initial]))
         rows.append((series, "this run", len(initial), pressure, values))
@@ -158,7 +162,11 @@ def moduli_rows(analysis):
     """Per series: its initial states' B, G, BV, GV (mean, std over samples) and the ratios B/BV, G/GV."""
     rows = []
     for series in analysis.series_names():
-        initial = [sample["up"][0] for sample in analysis.samples_of(series) if sample["up"]]
+        # a state not equilibrated within the step limit is no state of Table I (checks() lists it)
+        initial = [sample["up"][0] for sample in analysis.samples_of(series)
+                   if sample["up"] and sample["up"][0].row.get("equilibrated", 1.0) == 1.0]
+        if not initial:
+            continue
         values = {name: sample_average([s.value(name) for s in initial]) for name in MODULI_COLUMNS}
         values["B/BV"] = sample_average([s.value("B") / s.value("BV") for s in initial])
         values["G/GV"] = sample_average([s.value("G") / s.value("GV") for s in initial])
