@@ -1,16 +1,17 @@
-// Batched form of the contact law of contact_law.h, for the inner loop of gran/hertz/mindlin.
+// Batched evaluation of the contact law of contact_law.h, for the inner loop of gran/hertz/mindlin.
 //
 // The pair style gathers the touching pairs into a ContactBatch (records of values, which
-// unpack_batch() turns into arrays) and calls evaluate_batch_kernel(): batch_kernel() is a
-// branch-free loop (selects instead of ifs) that the compiler vectorises. It does
-// what contact_state(), evaluate_contact() (advance == true, no dissipation tally) and grain_loads()
-// do, with the same floating-point operations in the same order: without FMA contraction the results
-// are bitwise those of the scalar law (tests/unit/test_contact_batch.cpp). A change to the law in
-// contact_law.h must be made here too.
+// unpack_batch() turns into arrays) and calls evaluate_batch_kernel(): batch_kernel() is a loop over
+// the batch that calls the law's stages (contact_law.h: select-based, no early returns), which the
+// compiler inlines and vectorises. The law itself is not written here: this file is the data layout
+// and the choice of instantiation. The scalar path calls the same stages in the same order, so
+// without FMA contraction both give the same bits (tests/unit/test_contact_batch.cpp).
 //
 // Pure and header-only, no LAMMPS dependency.
 #ifndef ISOPACK_CONTACT_BATCH_H
 #define ISOPACK_CONTACT_BATCH_H
+
+#include "contact_law.h"
 
 #include <cmath>
 #include <cstring>
@@ -171,121 +172,60 @@ inline __attribute__((always_inline)) bool batch_kernel(ContactBatch *__restrict
                                                         const BatchParameters &p)
 {
   const double dt = p.dt;
-  const double g0 = p.gradient[0], g1 = p.gradient[1], g2 = p.gradient[2], g3 = p.gradient[3],
-               g4 = p.gradient[4], g5 = p.gradient[5];
+  const double gradient[6] = {p.gradient[0], p.gradient[1], p.gradient[2], p.gradient[3], p.gradient[4], p.gradient[5]};
   int needs_exact_scale = 0;
-#pragma omp simd reduction(| : needs_exact_scale)
+  // No `#pragma omp simd` on this loop: it is applied before inlining and gives the stages' struct
+  // results (returned through their address) one array slot per lane, which GCC then does not
+  // vectorise. After inlining the loop is plain arithmetic and selects, which GCC's vectoriser takes
+  // as it is (SSE2, AVX2 and AVX-512 clones: -fopt-info-vec; speed in bench/README.md).
   for (int k = 0; k < n; k++) {
-    const double delx = b->dx[k], dely = b->dy[k], delz = b->dz[k];
-    const double radius_i = b->ri[k], radius_j = b->rj[k], mass_i = b->mi[k], mass_j = b->mj[k];
-    const double wix = b->wix[k], wiy = b->wiy[k], wiz = b->wiz[k];
-    const double wjx = b->wjx[k], wjy = b->wjy[k], wjz = b->wjz[k];
-    // contact_state()
+    const Vec delta = {b->dx[k], b->dy[k], b->dz[k]};
+    const Vec spin_i = {b->wix[k], b->wiy[k], b->wiz[k]};
+    const Vec spin_j = {b->wjx[k], b->wjy[k], b->wjz[k]};
     const double distance = std::sqrt(b->rsq[k]);
-    const double radius_sum = radius_i + radius_j;
-    const double mass_sum = mass_i + mass_j;
-    const double inverse = 1.0 / (distance * radius_sum * mass_sum);
-    const double overlap = radius_sum - distance;
-    const double nfac = radius_sum * mass_sum * inverse;
-    const double nx = nfac * delx, ny = nfac * dely, nz = nfac * delz;
-    const double effective_radius = radius_i * radius_j * distance * mass_sum * inverse;
-    const double effective_mass = mass_i * mass_j * distance * radius_sum * inverse;
-    const double lever_i = radius_i - 0.5 * overlap;
-    const double lever_j = radius_j - 0.5 * overlap;
-    const double lsx = lever_i * wix + lever_j * wjx;
-    const double lsy = lever_i * wiy + lever_j * wjy;
-    const double lsz = lever_i * wiz + lever_j * wjz;
-    const double ax = affine ? g0 * delx + g5 * dely + g4 * delz : 0.0;
-    const double ay = affine ? g1 * dely + g3 * delz : 0.0;
-    const double az = affine ? g2 * delz : 0.0;
-    const double rvx = (b->dvx[k] + ax) - (lsy * nz - lsz * ny);
-    const double rvy = (b->dvy[k] + ay) - (lsz * nx - lsx * nz);
-    const double rvz = (b->dvz[k] + az) - (lsx * ny - lsy * nx);
-    const double normal_spin = 0.5 * ((wix + wjx) * nx + (wiy + wjy) * ny + (wiz + wjz) * nz);
+    const PairGeometry g = pair_geometry(delta, distance, b->ri[k], b->rj[k], b->mi[k], b->mj[k]);
+    const Vec affine_part = affine ? affine_velocity(gradient, delta) : Vec{0.0, 0.0, 0.0};
+    const Vec relative_velocity =
+        contact_point_velocity({b->dvx[k], b->dvy[k], b->dvz[k]}, affine_part, g, spin_i, spin_j);
 
-    // evaluate_contact()
-    const double root_overlap_radius = std::sqrt(effective_radius * overlap);
-    const double modulus = uniform ? p.modulus : b->modulus[k];
-    const double normal_force = (4.0 / 3.0) * modulus * root_overlap_radius * overlap;
-    const double normal_stiffness = 2.0 * modulus * root_overlap_radius;
-    const double tangential_stiffness = 8.0 * (uniform ? p.shear_modulus : b->shear_modulus[k]) * root_overlap_radius;
-    const double normal_velocity = rvx * nx + rvy * ny + rvz * nz;
-    const double zeta = uniform ? p.damping : b->damping[k];
-    const double viscous_root = std::sqrt(effective_mass * normal_stiffness);
-    const double viscous_force = zeta > 0.0 ? -2.0 * zeta * viscous_root * normal_velocity : 0.0;
+    const HertzMindlin elastic = hertz_mindlin(uniform ? p.modulus : b->modulus[k],
+                                               uniform ? p.shear_modulus : b->shear_modulus[k],
+                                               g.effective_radius, g.overlap);
+    const double normal_velocity = dot(relative_velocity, g.normal);
+    const double viscous = viscous_force(uniform ? p.damping : b->damping[k], g.effective_mass,
+                                         elastic.normal_stiffness, normal_velocity);
 
-    // follow_contact(T, n, dt * normal_spin)
-    const double t0x = b->tx[k], t0y = b->ty[k], t0z = b->tz[k];
-    const double spin_angle = dt * normal_spin;
-    const double magnitude_sq = t0x * t0x + t0y * t0y + t0z * t0z;
-    const double along_normal = t0x * nx + t0y * ny + t0z * nz;
-    const double px = t0x - along_normal * nx, py = t0y - along_normal * ny, pz = t0z - along_normal * nz;
-    const double ux = px + spin_angle * (ny * pz - nz * py);
-    const double uy = py + spin_angle * (nz * px - nx * pz);
-    const double uz = pz + spin_angle * (nx * py - ny * px);
-    const bool zero = magnitude_sq == 0.0;
-    const double lost = along_normal * along_normal / (zero ? 1.0 : magnitude_sq);
-    const double angle_sq = spin_angle * spin_angle;
-    const double e = angle_sq - lost - lost * angle_sq;
-    const double series = 1.0 - e * (0.5 - e * (0.375 - 0.3125 * e));
-    const bool small = std::fabs(e) < 1e-3;
-    const double scale = exact_scale ? (small ? series : 1.0 / std::sqrt(1.0 + e)) : series;
-    needs_exact_scale |= !small;
-    const bool gone = lost >= 1.0;
-    double t1x = zero ? t0x : (gone ? 0.0 : scale * ux);
-    double t1y = zero ? t0y : (gone ? 0.0 : scale * uy);
-    double t1z = zero ? t0z : (gone ? 0.0 : scale * uz);
+    Vec tangential = follow_contact<exact_scale>({b->tx[k], b->ty[k], b->tz[k]}, g.normal,
+                                                 dt * normal_spin(spin_i, spin_j, g.normal), needs_exact_scale);
+    tangential = scale_down(tangential, elastic.tangential_stiffness, b->kprev[k], rescale);
+    tangential = elastic_increment(tangential, elastic.tangential_stiffness, dt, relative_velocity, normal_velocity,
+                                   g.normal);
+    bool sliding;
+    tangential = coulomb_cap(tangential, uniform ? p.friction : b->friction[k],
+                             coulomb_load(elastic.normal_force, viscous, coulomb_total), sliding);
+    b->tx[k] = tangential.x;
+    b->ty[k] = tangential.y;
+    b->tz[k] = tangential.z;
+    b->kprev[k] = elastic.tangential_stiffness;
 
-    // scale-down on unloading, then the elastic increment
-    const double previous_stiffness = b->kprev[k];
-    const double ratio = tangential_stiffness / previous_stiffness;
-    const bool unloading = rescale && tangential_stiffness < previous_stiffness;
-    t1x = unloading ? ratio * t1x : t1x;
-    t1y = unloading ? ratio * t1y : t1y;
-    t1z = unloading ? ratio * t1z : t1z;
-    const double tvx = rvx - normal_velocity * nx;
-    const double tvy = rvy - normal_velocity * ny;
-    const double tvz = rvz - normal_velocity * nz;
-    const double increment = tangential_stiffness * dt;
-    t1x = t1x - increment * tvx;
-    t1y = t1y - increment * tvy;
-    t1z = t1z - increment * tvz;
-
-    // Coulomb
-    const double load = coulomb_total ? normal_force + viscous_force : normal_force;
-    const double limit = (uniform ? p.friction : b->friction[k]) * (load > 0.0 ? load : 0.0);
-    const double tsq = t1x * t1x + t1y * t1y + t1z * t1z;
-    const bool sliding = tsq > limit * limit;
-    const double cut = limit / std::sqrt(tsq);
-    t1x = sliding ? cut * t1x : t1x;
-    t1y = sliding ? cut * t1y : t1y;
-    t1z = sliding ? cut * t1z : t1z;
-    b->tx[k] = t1x;
-    b->ty[k] = t1y;
-    b->tz[k] = t1z;
-    b->kprev[k] = tangential_stiffness;
-
-    // grain_loads()
-    const double cx = ny * t1z - nz * t1y, cy = nz * t1x - nx * t1z, cz = nx * t1y - ny * t1x;
-    const double total_normal = normal_force + viscous_force;
-    b->fx[k] = total_normal * nx + t1x;
-    b->fy[k] = total_normal * ny + t1y;
-    b->fz[k] = total_normal * nz + t1z;
-    const double li = -lever_i, lj = -lever_j;
-    b->tix[k] = li * cx;
-    b->tiy[k] = li * cy;
-    b->tiz[k] = li * cz;
-    b->tjx[k] = lj * cx;
-    b->tjy[k] = lj * cy;
-    b->tjz[k] = lj * cz;
+    const GrainLoads loads = pair_loads(g.normal, elastic.normal_force + viscous, tangential, g.lever_i, g.lever_j);
+    b->fx[k] = loads.force_on_i.x;
+    b->fy[k] = loads.force_on_i.y;
+    b->fz[k] = loads.force_on_i.z;
+    b->tix[k] = loads.torque_on_i.x;
+    b->tiy[k] = loads.torque_on_i.y;
+    b->tiz[k] = loads.torque_on_i.z;
+    b->tjx[k] = loads.torque_on_j.x;
+    b->tjy[k] = loads.torque_on_j.y;
+    b->tjz[k] = loads.torque_on_j.z;
     if (outputs) {
-      b->nx[k] = nx;
-      b->ny[k] = ny;
-      b->nz[k] = nz;
-      b->overlap[k] = overlap;
+      b->nx[k] = g.normal.x;
+      b->ny[k] = g.normal.y;
+      b->nz[k] = g.normal.z;
+      b->overlap[k] = g.overlap;
       b->distance[k] = distance;
-      b->contact_radius[k] = root_overlap_radius;
-      b->normal_force[k] = normal_force;
+      b->contact_radius[k] = elastic.contact_radius;
+      b->normal_force[k] = elastic.normal_force;
     }
   }
   return needs_exact_scale != 0;

@@ -3,7 +3,8 @@
 # packing): gran/hertz/mindlin only, the builds alternating in each repeat, so that load from
 # elsewhere hits all alike. Prints every run (Pair section in ns per atom-step, and the first thermo
 # line: the same line for all builds means the same forces at set-up), then each build's times sorted
-# (compare the best ones: on a shared machine the others carry the load of the moment).
+# (compare the best ones: on a shared machine the others carry the load of the moment), wall and CPU
+# (wall x LAMMPS's %CPU: the steadier of the two when other jobs share the cores).
 #   bench/pair/ab_plugins.sh PLUGIN_DIR_A PLUGIN_DIR_B [steps=3000] [repeats=3]
 #   AB_STEPS=3000 AB_REPEATS=6 AB_RANKS=2 bench/pair/ab_plugins.sh PLUGIN_DIR...
 # A PLUGIN_DIR holds isopackplugin.so: build/plugin, a copy of it, or a build configured with
@@ -37,17 +38,22 @@ vars=(-var data "$OUT/packing.data" -var steps "$STEPS" -var style_file "$HERE/s
 while IFS='=' read -r name value; do vars+=(-var "$name" "$value"); done \
   < <(/usr/bin/python3 "$HERE/bench_pair.py" coefficients "$OUT/packing.data")
 log=$OUT/ab.log
-declare -A times
+declare -A times cpu_times
 for repeat in $(seq 1 "$REPEATS"); do
   for dir in "${dirs[@]}"; do
     (cd "$OUT" && LAMMPS_PLUGIN_PATH=$dir "${launch[@]}" "$ISOPACK_LMP" -in "$HERE/run_pair.lmp" "${vars[@]}" \
       -log "$log" -screen none)
-    # the Pair line: min | avg | max over ranks; the average
-    pair=$(awk -v steps="$STEPS" '/^Loop time of/ {atoms = $(NF - 1)} /^Pair / {printf "%.1f", $5 * 1e9 / steps / atoms}' "$log")
+    # the Pair line: min | avg | max | %varavg | %CPU | %total over ranks; the average, and the CPU
+    # time of it (avg x %CPU): on a loaded machine the wall time carries the time spent descheduled
+    read -r pair cpu < <(awk -v steps="$STEPS" '/^Loop time of/ {atoms = $(NF - 1)}
+      /^Pair / {printf "%.1f %.1f", $5 * 1e9 / steps / atoms, $5 * $11 / 100 * 1e9 / steps / atoms}' "$log")
     first=$(grep -A1 "^ *Step" "$log" | sed -n 2p)
-    echo "repeat $repeat  $dir  Pair $pair ns/atom-step  first thermo:$first"
+    echo "repeat $repeat  $dir  Pair $pair ns/atom-step (CPU $cpu)  first thermo:$first"
     times[$dir]="${times[$dir]:-} $pair"
+    cpu_times[$dir]="${cpu_times[$dir]:-} $cpu"
   done
 done
 echo "Pair ns/atom-step, $RANKS rank(s), $STEPS steps, sorted:"
 for dir in "${dirs[@]}"; do echo "  $dir: $(tr ' ' '\n' <<<"${times[$dir]}" | sort -n | tr '\n' ' ')"; done
+echo "Pair CPU ns/atom-step (wall x %CPU), sorted:"
+for dir in "${dirs[@]}"; do echo "  $dir: $(tr ' ' '\n' <<<"${cpu_times[$dir]}" | sort -n | tr '\n' ' ')"; done

@@ -53,6 +53,23 @@ Case random_case(std::mt19937_64 &rng, int kind)
   return c;
 }
 
+void set_case(ContactBatch &batch, int k, const Case &c)
+{
+  const double velocity_i[3] = {c.grain_i.velocity.x, c.grain_i.velocity.y, c.grain_i.velocity.z};
+  const double velocity_j[3] = {c.grain_j.velocity.x, c.grain_j.velocity.y, c.grain_j.velocity.z};
+  const double spin_i[3] = {c.grain_i.spin.x, c.grain_i.spin.y, c.grain_i.spin.z};
+  const double spin_j[3] = {c.grain_j.spin.x, c.grain_j.spin.y, c.grain_j.spin.z};
+  batch.set_contact(k, c.delta.x, c.delta.y, c.delta.z, velocity_i, velocity_j, spin_i, spin_j, c.grain_i.radius,
+                    c.grain_j.radius, c.grain_i.mass, c.grain_j.mass);
+  batch.modulus[k] = c.coeff.effective_modulus;
+  batch.shear_modulus[k] = c.coeff.effective_shear_modulus;
+  batch.friction[k] = c.coeff.friction;
+  batch.damping[k] = c.coeff.damping_ratio;
+  double history[TangentialHistory::size];
+  c.history.store(history);
+  batch.load_history(k, history);
+}
+
 void expect_equal(double x, double y, double z, const Vec &expected)
 {
   EXPECT_EQ(x, expected.x);
@@ -63,7 +80,7 @@ void expect_equal(double x, double y, double z, const Vec &expected)
 // fast_turns = false leaves out kinds 4 and 5, the contacts that need the exact magnitude factor of
 // follow_contact: the batch is then evaluated once, with the series.
 void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bool uniform = false,
-                               bool fast_turns = true)
+                               bool fast_turns = true, int n = BATCH - 3)
 {
   std::mt19937_64 rng(42);
   const double dt = 5e-8;
@@ -82,7 +99,6 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bo
 
   static ContactBatch batch;
   Case cases[BATCH];
-  const int n = BATCH - 3;    // not a multiple of the vector length
   for (int k = 0; k < n; k++) {
     const int kind = k % 7;
     Case &c = cases[k] = random_case(rng, fast_turns || (kind != 4 && kind != 5) ? kind : 1);
@@ -95,21 +111,9 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bo
       parameters.friction = c.coeff.friction;
       parameters.damping = c.coeff.damping_ratio;
     }
-    const double velocity_i[3] = {c.grain_i.velocity.x, c.grain_i.velocity.y, c.grain_i.velocity.z};
-    const double velocity_j[3] = {c.grain_j.velocity.x, c.grain_j.velocity.y, c.grain_j.velocity.z};
-    const double spin_i[3] = {c.grain_i.spin.x, c.grain_i.spin.y, c.grain_i.spin.z};
-    const double spin_j[3] = {c.grain_j.spin.x, c.grain_j.spin.y, c.grain_j.spin.z};
-    batch.set_contact(k, c.delta.x, c.delta.y, c.delta.z, velocity_i, velocity_j, spin_i, spin_j, c.grain_i.radius,
-                      c.grain_j.radius, c.grain_i.mass, c.grain_j.mass);
-    batch.modulus[k] = c.coeff.effective_modulus;
-    batch.shear_modulus[k] = c.coeff.effective_shear_modulus;
-    batch.friction[k] = c.coeff.friction;
-    batch.damping[k] = c.coeff.damping_ratio;
+    set_case(batch, k, c);
     // the kernel must then not read the per-contact arrays
     if (uniform) batch.modulus[k] = batch.shear_modulus[k] = batch.friction[k] = batch.damping[k] = NAN;
-    double history[TangentialHistory::size];
-    c.history.store(history);
-    batch.load_history(k, history);
   }
   evaluate_batch_kernel(&batch, 0, parameters);    // an empty batch does nothing
   evaluate_batch_kernel(&batch, n, parameters);
@@ -142,16 +146,13 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bo
     EXPECT_EQ(batch.contact_radius[k], force.contact_radius);
     EXPECT_EQ(batch.normal_force[k], force.normal_force);
   }
+  if (n < 7) return;    // fewer than one contact of each kind
   EXPECT_GT(sliding, 0);
   EXPECT_GT(scaled_down, 0);
 }
 
 }    // namespace
 
-TEST(ContactBatch, EqualsScalarLaw) { expect_same_as_scalar_law(false, true, false); }
-TEST(ContactBatch, EqualsScalarLawAffine) { expect_same_as_scalar_law(true, true, false); }
-TEST(ContactBatch, EqualsScalarLawNoRescale) { expect_same_as_scalar_law(false, false, false); }
-TEST(ContactBatch, EqualsScalarLawCoulombTotal) { expect_same_as_scalar_law(true, true, true); }
 TEST(ContactBatch, EqualsScalarLawUniformCoefficients)
 {
   for (int flags = 0; flags < 8; flags++) expect_same_as_scalar_law(flags & 4, flags & 2, flags & 1, true);
@@ -168,21 +169,8 @@ TEST(ContactBatch, SeriesPassReportsFastTurns)
   parameters.dt = 5e-8;
   static ContactBatch batch;
   for (int fast_kind : {4, 5, 1}) {
-    for (int k = 0; k < BATCH; k++) {
-      const Case c = random_case(rng, k % 8 == 3 ? fast_kind : 1);    // 8 chances for a fast spin about n
-      const double v[3] = {c.grain_i.velocity.x, c.grain_i.velocity.y, c.grain_i.velocity.z};
-      const double w_i[3] = {c.grain_i.spin.x, c.grain_i.spin.y, c.grain_i.spin.z};
-      const double w_j[3] = {c.grain_j.spin.x, c.grain_j.spin.y, c.grain_j.spin.z};
-      batch.set_contact(k, c.delta.x, c.delta.y, c.delta.z, v, v, w_i, w_j, c.grain_i.radius, c.grain_j.radius,
-                        c.grain_i.mass, c.grain_j.mass);
-      batch.modulus[k] = c.coeff.effective_modulus;
-      batch.shear_modulus[k] = c.coeff.effective_shear_modulus;
-      batch.friction[k] = c.coeff.friction;
-      batch.damping[k] = c.coeff.damping_ratio;
-      double history[TangentialHistory::size];
-      c.history.store(history);
-      batch.load_history(k, history);
-    }
+    for (int k = 0; k < BATCH; k++)
+      set_case(batch, k, random_case(rng, k % 8 == 3 ? fast_kind : 1));    // 8 chances for a fast spin about n
     unpack_batch(&batch, BATCH);
     const bool reported = batch_kernel<false, true, false, false, false, false>(&batch, BATCH, parameters);
     EXPECT_EQ(reported, fast_kind != 1) << "kind " << fast_kind;
@@ -191,4 +179,102 @@ TEST(ContactBatch, SeriesPassReportsFastTurns)
 TEST(ContactBatch, EqualsScalarLawAllOptions)
 {
   for (int flags = 0; flags < 8; flags++) expect_same_as_scalar_law(flags & 4, flags & 2, flags & 1);
+}
+
+// The shortest batch (the end of every force evaluation) and a full one (no remainder loop).
+TEST(ContactBatch, EqualsScalarLawForOneContactAndAFullBatch)
+{
+  for (int n : {1, BATCH})
+    for (int flags = 0; flags < 8; flags++)
+      expect_same_as_scalar_law(flags & 4, flags & 2, flags & 1, false, true, n);
+}
+
+// Each value set_contact() and load_history() store lands in the array the kernel reads, the atoms
+// come back as given, and store_history() writes the history back in TangentialHistory's order:
+// the gather and the scatter, which the comparisons with the scalar law read around.
+TEST(ContactBatch, RecordsGoWhereTheKernelReadsThem)
+{
+  static ContactBatch batch;
+  const double v_i[3] = {1, 2, 3}, v_j[3] = {10, 20, 40}, w_i[3] = {4, 5, 6}, w_j[3] = {7, 8, 9};
+  const double history[4] = {11, 12, 13, 14};
+  const int k = 5;
+  batch.set_atoms(k, 123, 456789);
+  batch.set_contact(k, 0.5, -0.25, 2.0, v_i, v_j, w_i, w_j, 0.1, 0.2, 0.3, 0.4);
+  batch.load_history(k, history);
+  unpack_batch(&batch, k + 1);
+  EXPECT_EQ(batch.atoms[k][0], 123);
+  EXPECT_EQ(batch.atoms[k][1], 456789);
+  const double seen[] = {batch.dx[k],  batch.dy[k],  batch.dz[k],  batch.rsq[k], batch.dvx[k], batch.dvy[k],
+                         batch.dvz[k], batch.wix[k], batch.wiy[k], batch.wiz[k], batch.wjx[k], batch.wjy[k],
+                         batch.wjz[k], batch.ri[k],  batch.rj[k],  batch.mi[k],  batch.mj[k],  batch.tx[k],
+                         batch.ty[k],  batch.tz[k],  batch.kprev[k]};
+  const double expected[] = {0.5, -0.25, 2.0, 4.3125, -9, -18, -37, 4, 5, 6, 7, 8, 9, 0.1, 0.2, 0.3, 0.4,
+                             11, 12, 13, 14};
+  for (size_t m = 0; m < sizeof expected / sizeof expected[0]; m++) EXPECT_EQ(seen[m], expected[m]) << "value " << m;
+  double back[4] = {0, 0, 0, 0};
+  batch.history[k][0] = 21;    // as pack_history() leaves the kernel's T and K_T
+  batch.history[k][3] = 24;
+  batch.store_history(k, back);
+  EXPECT_EQ(back[0], 21);
+  EXPECT_EQ(back[1], 12);
+  EXPECT_EQ(back[2], 13);
+  EXPECT_EQ(back[3], 24);
+}
+
+// Without contact_outputs the kernel spares the stores of the normals, overlaps, ... (they are for
+// the tallies alone) and the forces and history are the same.
+TEST(ContactBatch, ContactOutputsOnlyWhenAsked)
+{
+  static ContactBatch with, without;
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < BATCH; k++) {
+    const Case c = random_case(rng, k % 7);
+    set_case(with, k, c);
+    set_case(without, k, c);
+    without.nx[k] = without.overlap[k] = without.normal_force[k] = without.contact_radius[k] = -1.0;
+  }
+  BatchParameters parameters{};
+  parameters.dt = 5e-8;
+  parameters.rescale = true;
+  parameters.contact_outputs = true;
+  evaluate_batch_kernel(&with, BATCH, parameters);
+  parameters.contact_outputs = false;
+  evaluate_batch_kernel(&without, BATCH, parameters);
+  for (int k = 0; k < BATCH; k++) {
+    SCOPED_TRACE("contact " + std::to_string(k));
+    EXPECT_EQ(without.nx[k], -1.0);
+    EXPECT_EQ(without.overlap[k], -1.0);
+    EXPECT_EQ(without.normal_force[k], -1.0);
+    EXPECT_EQ(without.contact_radius[k], -1.0);
+    EXPECT_GT(with.overlap[k], 0.0);
+    EXPECT_EQ(without.fx[k], with.fx[k]);
+    EXPECT_EQ(without.tjz[k], with.tjz[k]);
+    for (int m = 0; m < 4; m++) EXPECT_EQ(without.history[k][m], with.history[k][m]);
+  }
+}
+
+// A batch of n contacts reads and writes its first n entries only: the entries after them, left
+// from an earlier (fuller) batch, are not evaluated again.
+TEST(ContactBatch, EntriesBeyondTheCountAreLeftAlone)
+{
+  static ContactBatch batch;
+  std::mt19937_64 rng(5);
+  for (int k = 0; k < BATCH; k++) set_case(batch, k, random_case(rng, k % 7));
+  const int n = 13;
+  for (int k = n; k < BATCH; k++) batch.fx[k] = batch.history[k][0] = batch.kprev[k] = -7.0;
+  BatchParameters parameters{};
+  parameters.dt = 5e-8;
+  parameters.contact_outputs = true;
+  evaluate_batch_kernel(&batch, n, parameters);
+  for (int k = 0; k < BATCH; k++) {
+    SCOPED_TRACE("contact " + std::to_string(k));
+    if (k < n) {
+      EXPECT_NE(batch.fx[k], -7.0);
+      EXPECT_GT(batch.kprev[k], 0.0);
+    } else {
+      EXPECT_EQ(batch.fx[k], -7.0);
+      EXPECT_EQ(batch.history[k][0], -7.0);
+      EXPECT_EQ(batch.kprev[k], -7.0);
+    }
+  }
 }
