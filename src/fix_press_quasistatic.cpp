@@ -151,6 +151,9 @@ FixPressQuasistatic::FixPressQuasistatic(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "fix press/quasistatic needs finite-size spheres with radius, omega and torque "
                       "(atom_style sphere)");
 
+  // x, y and z: LAMMPS's Domain::init() then refuses a second fix that changes any of them ("Must not
+  // have multiple fixes change box parameter x"); one that changes only the tilts needs a triclinic
+  // box, which check_box() refuses
   box_change |= BOX_CHANGE_SIZE;
   no_change_box = 1;
   scalar_flag = 1;
@@ -239,20 +242,11 @@ double FixPressQuasistatic::mean_target() const
   return (target_now[0] + target_now[1] + target_now[2]) / 3.0;
 }
 
-void FixPressQuasistatic::check_box_fixes()
-{
-  for (const auto &other : modify->get_fix_list())
-    if (other != this && (other->box_change & (BOX_CHANGE_SIZE | BOX_CHANGE_SHAPE)))
-      error->all(FLERR, "fix press/quasistatic: fix {} (style {}) also changes the box; only one fix may", other->id,
-                 other->style);
-}
-
 void FixPressQuasistatic::init()
 {
   check_box();
   if (!force->pair)
     error->all(FLERR, "fix press/quasistatic needs a pair style for the contacts (e.g. pair_style gran/hertz/mindlin)");
-  check_box_fixes();
   for (int k = 0; k < 3; k++) bind_variable(targets[k], AXIS_NAME[k]);
   bind_variable(imax, "imax");
 
@@ -539,14 +533,23 @@ void FixPressQuasistatic::measure_contacts()
   global.contacts = total[4];
   const double trace = contact_stress[0] + contact_stress[1] + contact_stress[2];
   isopack::affine_stiffness(global, trace, stiffness);
-  coordination = 2.0 * global.contacts / static_cast<double>(atom->natoms);
+  // z = 2 N_c / n over the group, as compute packing counts it; the cell's stiffness above is that of
+  // every contact (the stress is the whole cell's)
+  double group_contacts = global.contacts;
+  if (igroup != 0) {    // a group other than all
+    const double local_contacts = count_group_contacts();
+    MPI_Allreduce(&local_contacts, &group_contacts, 1, MPI_DOUBLE, MPI_SUM, world);
+  }
+  coordination = 2.0 * group_contacts / static_cast<double>(grain_count);
 }
 
-isopack::AffineStiffnessSums FixPressQuasistatic::sum_contacts() const
+// Calls overlapping(i, j, delta, distance_sq, weight) for every overlapping pair of the fix's half
+// list; weight 1/2 where the pair is seen by two ranks (a ghost j with newton off), so that the
+// sums over the ranks count each contact once.
+template <class Overlapping> void FixPressQuasistatic::for_each_overlapping_pair(Overlapping &&overlapping) const
 {
-  isopack::AffineStiffnessSums sums;
   double **x = atom->x;
-  double *radius = atom->radius;
+  const double *radius = atom->radius;
   const int nlocal = atom->nlocal;
   const bool newton = force->newton_pair;
   for (int ii = 0; ii < list->inum; ii++) {
@@ -558,16 +561,33 @@ isopack::AffineStiffnessSums FixPressQuasistatic::sum_contacts() const
       const double distance_sq = delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2];
       const double radius_sum = radius[i] + radius[j];
       if (distance_sq >= radius_sum * radius_sum || distance_sq == 0.0) continue;
-      const double distance = std::sqrt(distance_sq);
-      const double normal[3] = {delta[0] / distance, delta[1] / distance, delta[2] / distance};
-      const double overlap = radius_sum - distance;
-      const double effective_radius = radius[i] * radius[j] / radius_sum;
-      // a half list holds a pair with a ghost on both ranks when newton is off
-      const double weight = (j < nlocal || newton) ? 1.0 : 0.5;
-      sums.add_contact(overlap, distance, normal, effective_radius, weight);
+      overlapping(i, j, delta, distance_sq, (j < nlocal || newton) ? 1.0 : 0.5);
     }
   }
+}
+
+isopack::AffineStiffnessSums FixPressQuasistatic::sum_contacts() const
+{
+  isopack::AffineStiffnessSums sums;
+  const double *radius = atom->radius;
+  for_each_overlapping_pair([&](int i, int j, const double *delta, double distance_sq, double weight) {
+    const double distance = std::sqrt(distance_sq);
+    const double normal[3] = {delta[0] / distance, delta[1] / distance, delta[2] / distance};
+    const double radius_sum = radius[i] + radius[j];
+    sums.add_contact(radius_sum - distance, distance, normal, radius[i] * radius[j] / radius_sum, weight);
+  });
   return sums;
+}
+
+// This rank's share of the contacts between two grains of the group (as compute packing counts them).
+double FixPressQuasistatic::count_group_contacts() const
+{
+  const int *mask = atom->mask;
+  double contacts = 0.0;
+  for_each_overlapping_pair([&](int i, int j, const double *, double, double weight) {
+    if ((mask[i] & groupbit) && (mask[j] & groupbit)) contacts += weight;
+  });
+  return contacts;
 }
 
 void FixPressQuasistatic::measure_solid_fraction()

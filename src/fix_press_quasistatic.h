@@ -99,13 +99,14 @@ class FixPressQuasistatic : public Fix {
   void keep_for_control();
   void measure_stress();
   void measure_contacts();
+  template <class Overlapping> void for_each_overlapping_pair(Overlapping &&overlapping) const;
   isopack::AffineStiffnessSums sum_contacts() const;
+  double count_group_contacts() const;
   isopack::PackingMeasurement measure_grains(double &translational_energy, double &rotational_energy);
   double release_spin_of_group();
   void measure_solid_fraction();
   void remap_cell(const double new_length[3]);
   void publish_box_rate();
-  void check_box_fixes();
 };
 
 }    // namespace LAMMPS_NS

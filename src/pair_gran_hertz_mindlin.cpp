@@ -194,8 +194,9 @@ void PairGranHertzMindlin::coeff(int narg, char **arg)
 std::string PairGranHertzMindlin::coefficient_problem(double youngs, double poisson, double mu, double zeta)
 {
   if (!(youngs > 0.0 && std::isfinite(youngs))) return fmt::format("Young's modulus E = {} must be > 0", youngs);
+  // -1 < nu <= 1/2: the bulk and shear moduli of an isotropic elastic solid are positive (1/2: incompressible)
   if (!(poisson > -1.0 && poisson <= 0.5))
-    return fmt::format("Poisson ratio nu = {} must lie in (-1, 0.5]", poisson);
+    return fmt::format("Poisson ratio nu = {} must be a number in (-1, 0.5]", poisson);
   if (!(mu >= 0.0 && std::isfinite(mu))) return fmt::format("friction coefficient mu = {} must be >= 0", mu);
   if (!(zeta >= 0.0 && std::isfinite(zeta))) return fmt::format("damping ratio zeta = {} must be >= 0", zeta);
   return "";
@@ -612,12 +613,9 @@ void PairGranHertzMindlin::compute_scalar(int eflag, const double *gradient, boo
                                     radius[i], rmass[i]};
     const isopack::Grain grain_j = {{v[j][0], v[j][1], v[j][2]}, {omega[j][0], omega[j][1], omega[j][2]},
                                     radius[j], rmass[j]};
-    const Vec affine_velocity = affine
-        ? Vec{gradient[0] * delx + gradient[5] * dely + gradient[4] * delz,
-              gradient[1] * dely + gradient[3] * delz, gradient[2] * delz}
-        : Vec{0.0, 0.0, 0.0};
-    const ContactState state =
-        isopack::contact_state({delx, dely, delz}, distance, grain_i, grain_j, affine_velocity);
+    const Vec delta = {delx, dely, delz};
+    const Vec affine_velocity = affine ? isopack::affine_velocity(gradient, delta) : Vec{0.0, 0.0, 0.0};
+    const ContactState state = isopack::contact_state(delta, distance, grain_i, grain_j, affine_velocity);
 
     TangentialHistory contact_history = TangentialHistory::load(history_values);
     const isopack::ContactForce contact =
@@ -744,35 +742,46 @@ void PairGranHertzMindlin::read_restart(FILE *fp)
   }
 }
 
+// The settings as ints: a negative count, then that many flags. Files written before `near` was
+// stored begin with the first of four flags (0 or 1), and read as near yes.
+static constexpr int RESTART_FLAGS = 5;
+
 void PairGranHertzMindlin::write_restart_settings(FILE *fp)
 {
-  const int flags[4] = {options.coulomb_total ? 1 : 0, options.rescale ? 1 : 0, affine_flag,
-                        options.track_dissipation ? 1 : 0};
-  fwrite(flags, sizeof(int), 4, fp);
+  const int flags[1 + RESTART_FLAGS] = {-RESTART_FLAGS, options.coulomb_total ? 1 : 0, options.rescale ? 1 : 0,
+                                        affine_flag, options.track_dissipation ? 1 : 0, near_pairs.enabled ? 1 : 0};
+  fwrite(flags, sizeof(int), 1 + RESTART_FLAGS, fp);
 }
 
 void PairGranHertzMindlin::read_restart_settings(FILE *fp)
 {
-  int flags[4];
-  if (comm->me == 0) utils::sfread(FLERR, flags, sizeof(int), 4, fp, nullptr, error);
-  MPI_Bcast(flags, 4, MPI_INT, 0, world);
-  options.coulomb_total = flags[0] != 0;
-  options.rescale = flags[1] != 0;
-  affine_flag = flags[2];
-  options.track_dissipation = flags[3] != 0;
-}
-
-double PairGranHertzMindlin::dissipated_energy() const
-{
-  double total = 0.0;
-  MPI_Allreduce(&local_dissipation, &total, 1, MPI_DOUBLE, MPI_SUM, world);
-  return total;
+  int flags[1 + RESTART_FLAGS] = {0, 0, 0, 0, 0, 1};
+  if (comm->me == 0) {
+    utils::sfread(FLERR, flags, sizeof(int), 1, fp, nullptr, error);
+    const int count = flags[0] < 0 ? -flags[0] : 4;
+    if (count > RESTART_FLAGS)
+      error->one(FLERR, "Pair gran/hertz/mindlin: the restart file holds {} settings, this plugin knows {}: it was "
+                        "written by a newer IsoPack", count, RESTART_FLAGS);
+    if (flags[0] >= 0) {    // the old form: flags[0] was the first flag
+      flags[1] = flags[0];
+      utils::sfread(FLERR, &flags[2], sizeof(int), count - 1, fp, nullptr, error);
+    } else {
+      utils::sfread(FLERR, &flags[1], sizeof(int), count, fp, nullptr, error);
+    }
+  }
+  MPI_Bcast(flags, 1 + RESTART_FLAGS, MPI_INT, 0, world);
+  options.coulomb_total = flags[1] != 0;
+  options.rescale = flags[2] != 0;
+  affine_flag = flags[3];
+  options.track_dissipation = flags[4] != 0;
+  near_pairs.enabled = flags[5] != 0;
 }
 
 void *PairGranHertzMindlin::extract(const char *name, int &dim)
 {
   dim = 0;
   if (strcmp(name, "dissipated_energy") == 0) return &local_dissipation;
+  if (strcmp(name, "near") == 0) return &near_pairs.enabled;    // a bool: pair_style keyword near
   return nullptr;
 }
 

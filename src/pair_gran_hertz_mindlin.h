@@ -69,11 +69,9 @@ class PairGranHertzMindlin : public Pair {
   }
   double youngs_modulus(int type) const { return youngs_pair[type][type]; }
   double poisson_ratio(int type) const { return poisson_pair[type][type]; }
-  const isopack::LawOptions &law_options() const { return options; }
-  // Energy lost in the dashpots and by sliding since the style was created, summed over all ranks
-  // (collective call). It closes the energy balance: E(t) + dissipated = E(0). Also available as
-  // `compute ID all pair gran/hertz/mindlin` (c_ID[1]) and extract("dissipated_energy") (this rank).
-  double dissipated_energy() const;
+  // The energy lost in the dashpots and by sliding since the style was created (`dissipation yes`),
+  // which closes the energy balance E(t) + dissipated = E(0), is `compute ID all pair
+  // gran/hertz/mindlin` (c_ID[1], summed over the ranks) and extract("dissipated_energy") (this rank).
 
   static constexpr int HISTORY_SIZE = isopack::TangentialHistory::size;
 

@@ -44,3 +44,13 @@ TEST(CheckVariables, UnknownNamesAndBadValuesStop)
   EXPECT_NE(session.error_of("check_variables assemble.lmp").find("expected 'check_variables DECK TABLE'"),
             std::string::npos);
 }
+
+// One rule for nu, that of pair_coeff gran/hertz/mindlin (-1 < nu <= 1/2, doc/pair_gran_hertz_mindlin.md):
+// the decks refuse what the pair style refuses, in the same words, and accept what it accepts.
+TEST(CheckVariables, PoissonRatioIsThePairStylesRule)
+{
+  EXPECT_EQ(check("variable nu index 0.5\n"), "");
+  EXPECT_EQ(check("variable nu index -0.2\n"), "");
+  EXPECT_NE(check("variable nu index 0.6\n").find("nu must be a number in (-1, 0.5] (got '0.6')"), std::string::npos);
+  EXPECT_NE(check("variable nu index -1\n").find("nu must be a number in (-1, 0.5] (got '-1')"), std::string::npos);
+}

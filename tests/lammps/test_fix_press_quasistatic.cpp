@@ -616,6 +616,35 @@ TEST(PressQuasistatic, StiffnessSummedByThePairEqualsTheFixOwnLoop)
   }
 }
 
+// z (entry 14) is that of the fix's group, as every other entry: the overlapping pairs of two grains
+// of the group over the grains of the group. It was divided by all the atoms, with every pair counted.
+TEST(PressQuasistatic, CoordinationIsThatOfTheGroup)
+{
+  const std::string packing = dense_packing();
+  for (const long last_id : {60L, 120L}) {
+    LammpsSession s;
+    s.commands(header() + "read_data " + packing + "\n" + material(0.3) +
+               grains(0.05 * contact_time(DRIVEN_PRESSURE)) + "group counted id <= " + std::to_string(last_id) +
+               "\nfix cell counted press/quasistatic iso " + num(DRIVEN_PRESSURE) + "\nrun 0\n");
+    const auto x = s.gather_vec3("x");
+    const double side[3] = {s.equal("lx"), s.equal("ly"), s.equal("lz")};
+    long contacts = 0;
+    for (auto a = x.begin(); a != x.end(); ++a)
+      for (auto b = std::next(a); b != x.end(); ++b) {
+        if (a->first > last_id || b->first > last_id) continue;
+        double distance_sq = 0.0;
+        for (int k = 0; k < 3; k++) {
+          double d = a->second[k] - b->second[k];
+          d -= side[k] * std::round(d / side[k]);
+          distance_sq += d * d;
+        }
+        contacts += distance_sq < DIAMETER * DIAMETER;
+      }
+    EXPECT_GT(contacts, last_id / 2) << "a jammed packing";    // z = 1.9 in the first half, 5.8 in all
+    EXPECT_DOUBLE_EQ(entry(s, COORDINATION), 2.0 * contacts / last_id) << "group of the first " << last_id;
+  }
+}
+
 // ---------------------------------------------------------------- bad input
 
 TEST(PressQuasistatic, BadInputIsAClearError)

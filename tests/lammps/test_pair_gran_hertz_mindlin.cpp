@@ -390,7 +390,10 @@ TEST_F(PairGranHertzMindlin, BadInputIsRefusedWithMessage)
   EXPECT_NE(session.error_of("pair_coeff * * -1 0.3 0.3 0.5").find("Young's modulus E = -1 must be > 0"),
             std::string::npos);
   EXPECT_NE(session.error_of("pair_coeff * * 70e9 0.6 0.3 0.5").find("Poisson ratio nu = 0.6"), std::string::npos);
-  EXPECT_NE(session.error_of("pair_coeff * * 70e9 -1 0.3 0.5").find("must lie in (-1, 0.5]"), std::string::npos);
+  EXPECT_NE(session.error_of("pair_coeff * * 70e9 -1 0.3 0.5").find("nu = -1 must be a number in (-1, 0.5]"),
+            std::string::npos);
+  EXPECT_EQ(session.error_of("pair_coeff * * 70e9 0.5 0.3 0.5"), "");    // incompressible: allowed
+  EXPECT_EQ(session.error_of("pair_coeff * * 70e9 -0.2 0.3 0.5"), "");   // auxetic: allowed
   EXPECT_NE(session.error_of("pair_coeff * * 70e9 0.3 -0.1 0.5").find("friction coefficient mu = -0.1"),
             std::string::npos);
   EXPECT_NE(session.error_of("pair_coeff * * 70e9 0.3 0.3 -2").find("damping ratio zeta = -2"), std::string::npos);
@@ -430,9 +433,9 @@ TEST_F(PairGranHertzMindlin, ReissuedPairStyleStartsFromTheDefaults)
     session.commands(packing_setup(data) + styles + GLASS_COEFF + "0.3 0.5\n" +
                      "change_box all x scale 1.0002 y scale 1.0002 z scale 1.0002 remap\n"
                      "fix integrate all nve/sphere\nrun 300\n");
-    const auto &options =
-        static_cast<LAMMPS_NS::PairGranHertzMindlin *>(session.lmp->force->pair)->law_options();
-    EXPECT_TRUE(options.rescale && !options.track_dissipation && !options.coulomb_total) << styles;
+    int dim = 0;
+    const auto *dissipated = static_cast<double *>(session.lmp->force->pair->extract("dissipated_energy", dim));
+    EXPECT_EQ(*dissipated, 0.0) << styles << ": dissipation tallied";    // dissipation no, the default
     return session.gather_vec3("f");
   };
   const auto fresh = forces("pair_style gran/hertz/mindlin\n");
@@ -470,6 +473,14 @@ std::string agitated_start(const std::string &data, const std::string &cell_fix)
 {
   return packing_setup(data) + pair_commands(0.3, 0.0) + "velocity all set 5 3 1 sum yes\n" +
       "fix integrate all nve/sphere\n" + cell_fix + "run 230\n";
+}
+
+// The forces at the end of `commands`, run in a session of their own.
+std::map<long, Vec3> forces_after(const std::string &commands)
+{
+  LammpsSession session;
+  session.commands(commands);
+  return session.gather_vec3("f");
 }
 
 const char RESTARTED_SETUP[] = "neighbor 1e-5 bin\nneigh_modify delay 0 every 1 check yes\ncomm_modify vel yes\n"
@@ -528,20 +539,11 @@ TEST_F(PairGranHertzMindlin, EveryRestartFormKeepsTheHistory)
   }
   // the comparison sees a lost history: a data file keeps none
   const std::string state = temp_path("state.data");
-  std::map<long, Vec3> uninterrupted, without_history;
-  {
-    LammpsSession session;
-    session.commands(start + "run 200\nrun 200\n");
-    uninterrupted = session.gather_vec3("f");
-  }
-  {
-    LammpsSession session;
-    session.commands(start + "run 200\nwrite_data " + state + "\n");
-  }
-  LammpsSession session;
-  session.commands("units si\natom_style sphere\natom_modify map array\ncomm_modify vel yes\nread_data " + state +
+  const auto uninterrupted = forces_after(start + "run 200\nrun 200\n");
+  forces_after(start + "run 200\nwrite_data " + state + "\n");
+  const auto without_history =
+      forces_after("units si\natom_style sphere\natom_modify map array\ncomm_modify vel yes\nread_data " + state +
                    "\n" + reissued + "timestep 2e-8\n" + RESTARTED_SETUP + "run 200\n");
-  without_history = session.gather_vec3("f");
   EXPECT_GT(relative_difference(uninterrupted, without_history), 1e-3) << "a lost history must show";
 }
 
@@ -565,6 +567,27 @@ TEST_F(PairGranHertzMindlin, PlainRestartUnderTheCellFixKeepsTheHistory)
   session.commands("read_restart " + restart + "\n" + RESTARTED_SETUP + cell + "run 200\n");
   restarted = session.gather_vec3("f");
   EXPECT_LT(relative_difference(uninterrupted, restarted), 1e-10);
+}
+
+// `near` is a setting of the style like the others: a restart file keeps it (it was read back as
+// yes before), and the run continued from the file is the uninterrupted one.
+TEST_F(PairGranHertzMindlin, RestartKeepsNear)
+{
+  for (const std::string near : {"no", "yes"}) {
+    const std::string start = packing_setup(data) + pair_commands(0.3, 0.0, "near " + near) +
+        "velocity all set 5 3 1 sum yes\nfix integrate all nve/sphere\nrun 100\n";
+    const std::string restart = temp_path("near.restart");
+    const auto uninterrupted = forces_after(start + "run 100\n");
+    forces_after(start + "run 0 post no\nwrite_restart " + restart + " noinit\n");
+    LammpsSession session;
+    session.commands("read_restart " + restart + "\n");
+    int dim = 0;
+    const bool *walks_near_pairs = static_cast<bool *>(session.lmp->force->pair->extract("near", dim));
+    ASSERT_NE(walks_near_pairs, nullptr);
+    EXPECT_EQ(*walks_near_pairs, near == "yes") << "near " << near << " after read_restart";
+    session.commands(std::string(RESTARTED_SETUP) + "run 100\n");
+    EXPECT_LT(relative_difference(uninterrupted, session.gather_vec3("f")), 1e-10) << "near " << near;
+  }
 }
 
 // Coefficients read from a restart file are checked as pair_coeff's are: a NaN nu passed before.
