@@ -26,6 +26,14 @@ endif()
 file(STRINGS "${LAMMPS_SOURCE_DIR}/src/version.h" lammps_version_line REGEX "LAMMPS_VERSION")
 string(REGEX REPLACE ".*\"(.*)\".*" "\\1" LAMMPS_BUILT_VERSION "${lammps_version_line}")
 message(STATUS "IsoPack: building against LAMMPS '${LAMMPS_BUILT_VERSION}' from ${LAMMPS_SOURCE_DIR}")
+# as LAMMPS's examples/plugins/LAMMPSInterfaceCXX.cmake: one of the host's integer-size settings
+set(LAMMPS_SIZES_VALUES smallbig bigbig smallsmall)
+set_property(CACHE LAMMPS_SIZES PROPERTY STRINGS ${LAMMPS_SIZES_VALUES})
+string(TOLOWER "${LAMMPS_SIZES}" lammps_sizes_lower)
+if(NOT lammps_sizes_lower IN_LIST LAMMPS_SIZES_VALUES)
+  message(FATAL_ERROR "LAMMPS_SIZES='${LAMMPS_SIZES}': expected one of smallbig (LAMMPS's default), bigbig, "
+    "smallsmall, the -DLAMMPS_SIZES the host LAMMPS was built with")
+endif()
 string(TOUPPER "${LAMMPS_SIZES}" lammps_sizes_upper)
 
 find_package(MPI REQUIRED COMPONENTS CXX)
@@ -33,8 +41,13 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 # ---------------------------------------------------------------- the plugin
 # Styles are compiled once into an object library; the registration file (isopack_plugin.cpp) is
 # compiled per plugin module, so the test-only mismatched module costs one file.
-file(GLOB ISOPACK_STYLE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-list(REMOVE_ITEM ISOPACK_STYLE_SOURCES ${PROJECT_SOURCE_DIR}/src/isopack_plugin.cpp)
+# Listed, not globbed (as LAMMPS's plugin examples): a new style adds its files here.
+set(ISOPACK_PAIR_SOURCES
+  src/pair_gran_hertz_mindlin.cpp src/pair_gran_hertz_mindlin_batched.cpp
+  src/pair_gran_hertz_mindlin_near.cpp src/pair_gran_hertz_mindlin_scalar.cpp)
+set(ISOPACK_STYLE_SOURCES ${ISOPACK_PAIR_SOURCES}
+  src/check_variables.cpp src/compute_contact_local.cpp src/compute_packing.cpp src/compute_structure_factor.cpp
+  src/fix_press_quasistatic.cpp src/fix_relax_quasistatic.cpp)
 add_library(isopack_styles OBJECT ${ISOPACK_STYLE_SOURCES})
 set_target_properties(isopack_styles PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -52,10 +65,9 @@ isopack_lammps_target(isopack_styles)
 # The batched contact loop of gran/hertz/mindlin: `#pragma omp simd` (no OpenMP runtime), and
 # no FP traps so that its selects can evaluate both sides (results are unchanged).
 # No FMA contraction either: the batched law then gives the bits of the scalar law of contact_law.h
-# (AVX-512 with FMA measured no faster).
+# (AVX-512 with FMA measured no faster). All the pair style's files, so that both loops are alike.
 set(ISOPACK_BATCH_OPTIONS "-fopenmp-simd;-fno-trapping-math;-ffp-contract=off")
-set_source_files_properties(${PROJECT_SOURCE_DIR}/src/pair_gran_hertz_mindlin.cpp PROPERTIES
-  COMPILE_OPTIONS "${ISOPACK_BATCH_OPTIONS}")
+set_source_files_properties(${ISOPACK_PAIR_SOURCES} PROPERTIES COMPILE_OPTIONS "${ISOPACK_BATCH_OPTIONS}")
 
 function(isopack_plugin_module target outdir)
   add_library(${target} MODULE ${PROJECT_SOURCE_DIR}/src/isopack_plugin.cpp $<TARGET_OBJECTS:isopack_styles>)
@@ -64,6 +76,12 @@ function(isopack_plugin_module target outdir)
   target_link_options(${target} PRIVATE -rdynamic)
 endfunction()
 isopack_plugin_module(isopackplugin ${CMAKE_BINARY_DIR}/plugin)
+# `cmake --install build [--prefix DIR]`: the plugin into DIR/lib/isopack (default prefix
+# ~/.local, as LAMMPS's plugin examples), for LAMMPS_PLUGIN_PATH or `plugin load`
+if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
+  set(CMAKE_INSTALL_PREFIX "$ENV{HOME}/.local" CACHE PATH "Install prefix" FORCE)
+endif()
+install(TARGETS isopackplugin LIBRARY DESTINATION lib/isopack)
 
 # FFTW3 (double precision), the FFT library LAMMPS is built with: compute structure/factor.
 find_path(FFTW3_INCLUDE_DIR fftw3.h)
@@ -86,8 +104,10 @@ enable_testing()
 find_package(GTest REQUIRED)
 
 # ------------------------------------------------ unit tests: no LAMMPS at all
-file(GLOB ISOPACK_UNIT_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/unit/*.cpp)
-add_executable(isopack_unit_tests ${ISOPACK_UNIT_TESTS})
+add_executable(isopack_unit_tests
+  tests/unit/test_cell_controller.cpp tests/unit/test_contact_batch.cpp tests/unit/test_contact_law.cpp
+  tests/unit/test_deck_variables.cpp tests/unit/test_equilibrium_test.cpp tests/unit/test_host_check.cpp
+  tests/unit/test_packing_metrics.cpp tests/unit/test_relaxation.cpp tests/unit/test_structure_factor.cpp)
 target_include_directories(isopack_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(isopack_unit_tests PRIVATE GTest::gtest_main)
 isopack_link_fftw(isopack_unit_tests)    # structure_factor.h
@@ -98,8 +118,12 @@ add_test(NAME unit COMMAND isopack_unit_tests)
 
 # ------------------------------- integration tests: a LAMMPS instance in-process
 find_library(LAMMPS_LIBRARY NAMES lammps PATHS ${LAMMPS_BINARY_DIR} NO_DEFAULT_PATH REQUIRED)
-file(GLOB ISOPACK_LAMMPS_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/lammps/*.cpp)
-add_executable(isopack_lammps_tests ${ISOPACK_LAMMPS_TESTS})
+add_executable(isopack_lammps_tests
+  tests/lammps/main.cpp tests/lammps/lammps_session.cpp tests/lammps/packing_data.cpp
+  tests/lammps/test_check_variables.cpp tests/lammps/test_compute_contact_local.cpp
+  tests/lammps/test_compute_packing.cpp tests/lammps/test_compute_structure_factor.cpp
+  tests/lammps/test_fix_press_quasistatic.cpp tests/lammps/test_fix_relax_quasistatic.cpp
+  tests/lammps/test_pair_gran_hertz_mindlin.cpp tests/lammps/test_plugin.cpp)
 target_include_directories(isopack_lammps_tests PRIVATE ${PROJECT_SOURCE_DIR}/src
   ${PROJECT_SOURCE_DIR}/tests/lammps ${LAMMPS_SOURCE_DIR}/src)
 target_compile_definitions(isopack_lammps_tests PRIVATE LAMMPS_${lammps_sizes_upper}

@@ -1,16 +1,18 @@
 /* ----------------------------------------------------------------------
    IsoPack: pair style gran/hertz/mindlin (doc/pair_gran_hertz_mindlin.md).
-   Neighbour loop, contact history storage, tallies and LAMMPS plumbing around the pure contact law
-   of contact_law.h. The history pattern follows src/GRANULAR/pair_granular.cpp.
+   The LAMMPS plumbing: settings, coefficients, init, restart, the choice of loop each force
+   evaluation takes; the loops are in pair_gran_hertz_mindlin_batched.cpp (the common step),
+   _scalar.cpp (set-up, recording, dissipation; the measurement interface) and _near.cpp (the
+   near-pair list). The history pattern follows src/GRANULAR/pair_granular.cpp.
 ------------------------------------------------------------------------- */
 
 #include "pair_gran_hertz_mindlin.h"
 
+#include "cell_controller.h"
 #include "contact_batch.h"
 
 #include "atom.h"
 #include "comm.h"
-#include "compute.h"
 #include "domain.h"
 #include "error.h"
 #include "fix_dummy.h"
@@ -18,7 +20,6 @@
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
-#include "neigh_list.h"
 #include "neighbor.h"
 #include "update.h"
 
@@ -26,43 +27,12 @@
 #include <cstring>
 
 using namespace LAMMPS_NS;
-using isopack::ContactState;
-using isopack::TangentialHistory;
-using isopack::Vec;
 
 // Fixed IDs, unique to the plugin: a numbered ID (as gran/hertz/history uses) changes after `clear`
 // and the history in a restart file would no longer find its fix (lammps-notes.md).
 static const char HISTORY_FIX_ID[] = "ISOPACK_HERTZ_MINDLIN_HISTORY";
 static const char HISTORY_DUMMY_ID[] = "ISOPACK_HERTZ_MINDLIN_HISTORY_DUMMY";
 static const char COEFF_USAGE[] = "pair_coeff I J E nu mu zeta";
-
-// ---------------------------------------------------------------- batched contact evaluation
-// The common time step (advance, no records, no dissipation tally) evaluates the touching pairs in
-// batches: a scalar pass gathers them into structure-of-arrays form, a branch-free loop (selects
-// instead of ifs) evaluates the law of contact_law.h with the same operations, vectorised by the
-// compiler, and a scalar pass scatters forces, torques and history in the original order, so that
-// every sum is accumulated in the same order as by the scalar loop.
-namespace {
-
-using isopack::BATCH;
-using isopack::BatchParameters;
-using isopack::ContactBatch;
-
-// Dispatched at load time on the CPU (ifunc): SSE2 (any x86-64), AVX2 (x86-64-v3), AVX-512 (x86-64-v4).
-// -DISOPACK_NO_BATCH_CLONES builds only the one of the compiler flags.
-#if !defined(ISOPACK_NO_BATCH_CLONES) && defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__ELF__)
-#define ISOPACK_BATCH_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
-#else
-#define ISOPACK_BATCH_CLONES
-#endif
-
-ISOPACK_BATCH_CLONES
-void evaluate_batch(ContactBatch *__restrict b, int n, const BatchParameters &p)
-{
-  isopack::evaluate_batch_kernel(b, n, p);
-}
-
-}    // namespace
 
 PairGranHertzMindlin::PairGranHertzMindlin(LAMMPS *lmp) :
     Pair(lmp), affine_flag(1), youngs_pair(nullptr), poisson_pair(nullptr), mu_pair(nullptr),
@@ -285,33 +255,10 @@ void PairGranHertzMindlin::affine_gradient(double *gradient) const
 
 /* ---------------------------------------------------------------------- */
 
-void PairGranHertzMindlin::request_contact_records(const std::string &compute_id)
+void PairGranHertzMindlin::request_stiffness_sums()
 {
-  for (const auto &id : record_requesters)
-    if (id == compute_id) return;
-  record_requesters.push_back(compute_id);
-}
-
-void PairGranHertzMindlin::require_current_records(const std::string &reader) const
-{
-  if (records_timestep != update->ntimestep)
-    error->all(FLERR,
-               "{}: contacts were last recorded at step {}, not at the current step {}; evaluate the pair "
-               "style first (e.g. run 0); during a run, use it from output or a fix that schedules its steps "
-               "(thermo, dump, fix ave/time, fix halt, fix print)",
-               reader, records_timestep, update->ntimestep);
-}
-
-bool PairGranHertzMindlin::contact_records_wanted() const
-{
-  if (record_requesters.empty()) return false;
-  // the last step too, so that a compute read after a run (library, Python) is current
-  if (update->setupflag || update->ntimestep == update->laststep) return true;
-  for (const auto &id : record_requesters) {
-    Compute *requester = modify->get_compute_by_id(id);
-    if (requester && requester->matchstep(update->ntimestep)) return true;
-  }
-  return false;
+  if (!stiffness_sums) stiffness_sums = std::make_unique<isopack::AffineStiffnessSums>();
+  sum_stiffness = true;
 }
 
 void PairGranHertzMindlin::compute(int eflag, int vflag)
@@ -330,7 +277,7 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
     records_timestep = update->ntimestep;
   }
   if (sum_stiffness) {
-    stiffness_sums = isopack::AffineStiffnessSums();
+    *stiffness_sums = isopack::AffineStiffnessSums();
     stiffness_sums_timestep = update->ntimestep;
   }
 
@@ -343,305 +290,6 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
 
   pvector[0] = local_dissipation;
   if (vflag_fdotr) virial_fdotr_compute();
-}
-
-namespace {
-// Largest square of the change of one coordinate: |x - x0|^2 <= 3 times this for every atom. One
-// contiguous loop over the coordinates, so that it vectorises.
-ISOPACK_BATCH_CLONES
-double largest_coordinate_change_sq(const double *__restrict now, const double *__restrict then, int n)
-{
-  double largest = 0.0;
-#pragma omp simd reduction(max : largest)
-  for (int k = 0; k < n; k++) {
-    const double change = now[k] - then[k];
-    largest = change * change > largest ? change * change : largest;
-  }
-  return largest;
-}
-}    // namespace
-
-// The pairs of the half neighbour list that may touch before the list is next made, flattened in
-// (ii, jj) order. Flat, so that the walk is a single loop, without the inner loop per atom i whose
-// exit, at a different count for every atom, the branch predictor misses. Near, so that the walk
-// skips most pairs that do not touch (a third of LAMMPS's list in a dense packing): a pair is kept
-// if its gap is below a margin (a fraction of the skin) when the list is made, and the list is made
-// again when LAMMPS rebuilds its own (neighbor->ago is 0 on the step of a build; every set-up too,
-// since neighbor->ncalls restarts at each run) or when some atom, local or ghost, has moved by half
-// the margin, so that no pair left out can touch. The margin grows where that happens within a few
-// steps, up to the skin (all of LAMMPS's list, no check), and shrinks where the list lives long.
-// `pair_style ... near no` makes the margin the skin: the walk then covers LAMMPS's whole list.
-void PairGranHertzMindlin::update_near_pairs()
-{
-  NearPairs &near = near_pairs;
-  const double skin = neighbor->skin;
-  if (!near.enabled) near.margin = skin;
-  else if (near.margin == 0.0) near.margin = skin / 8.0;
-  else if (update->setupflag) near.margin = MIN(MAX(near.margin, skin / 32.0), skin);    // the skin may have changed
-  const int coordinates = 3 * (atom->nlocal + atom->nghost);
-  near.evaluations++;
-  const bool list_rebuilt = neighbor->ago == 0 || update->setupflag || near.source != list;
-  if (!list_rebuilt && near.margin >= skin) return;
-  if (!list_rebuilt && static_cast<int>(near.positions.size()) == coordinates &&
-      12.0 * largest_coordinate_change_sq(atom->x[0], near.positions.data(), coordinates) <=
-          near.margin * near.margin)
-    return;
-  if (!list_rebuilt && near.evaluations < 25) near.margin = MIN(2.0 * near.margin, skin);
-  else if (near.evaluations > 1000) near.margin = MAX(0.5 * near.margin, skin / 32.0);
-  make_near_pairs();
-}
-
-void PairGranHertzMindlin::make_near_pairs()
-{
-  NearPairs &near = near_pairs;
-  near.source = list;
-  near.evaluations = 0;
-  near.pairs.clear();
-  const bool whole_list = near.margin >= neighbor->skin;
-  const double *xf = atom->x[0];
-  const double *radius = atom->radius;
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double delx = xf[3 * i + 0] - xf[3 * j + 0];
-      const double dely = xf[3 * i + 1] - xf[3 * j + 1];
-      const double delz = xf[3 * i + 2] - xf[3 * j + 2];
-      const double reach = radius[i] + radius[j] + near.margin;
-      if (whole_list || delx * delx + dely * dely + delz * delz < reach * reach) {
-        near.pairs.push_back({i, j, &fix_history->firstflag[i][jj], &fix_history->firstvalue[i][HISTORY_SIZE * jj]});
-      } else if (fix_history->firstflag[i][jj]) {
-        // apart by more than the margin: as the walk would, it comes apart
-        fix_history->firstflag[i][jj] = 0;
-        for (int m = 0; m < HISTORY_SIZE; m++) fix_history->firstvalue[i][HISTORY_SIZE * jj + m] = 0.0;
-      }
-    }
-  }
-  if (whole_list) near.positions.clear();
-  else near.positions.assign(xf, xf + 3 * (atom->nlocal + atom->nghost));
-}
-
-// Both loops walk the pairs alike: a pair that has come apart loses its history (as in pair
-// granular), so that a later contact starts unloaded.
-template <class Touching>
-inline void PairGranHertzMindlin::for_each_touching_pair(Touching &&touching)
-{
-  update_near_pairs();
-  // LAMMPS's per-atom 2d arrays are contiguous: a flat pointer spares the row loads.
-  const double *__restrict xf = atom->x[0];
-  const double *__restrict radius = atom->radius;
-  const NearPairs::Pair *__restrict pairs = near_pairs.pairs.data();
-  const int npairs = static_cast<int>(near_pairs.pairs.size());
-  for (int p = 0; p < npairs; p++) {
-    const int i = pairs[p].i, j = pairs[p].j;
-    const double delx = xf[3 * i + 0] - xf[3 * j + 0];
-    const double dely = xf[3 * i + 1] - xf[3 * j + 1];
-    const double delz = xf[3 * i + 2] - xf[3 * j + 2];
-    const double rsq = delx * delx + dely * dely + delz * delz;
-    const double radsum = radius[i] + radius[j];
-    int &touch = *pairs[p].touch;
-    double *history_values = pairs[p].history;
-    if (rsq >= radsum * radsum) {
-      if (touch) {
-        touch = 0;
-        for (int m = 0; m < HISTORY_SIZE; m++) history_values[m] = 0.0;
-      }
-      continue;
-    }
-    if (rsq == 0.0) {    // no normal: the law would divide by zero (compute() stops the run)
-      note_coincident(i, j);
-      continue;
-    }
-    touch = 1;
-    touching(i, j, delx, dely, delz, rsq, history_values);
-  }
-}
-
-namespace {
-// Forces obey Newton's third law, torques do not (two lever arms). With newton off, a ghost j gets
-// nothing here: its owner evaluates the pair again.
-inline void add_pair_loads(double *__restrict f, double *__restrict torque, int i, int j, bool to_j,
-                           const double *force, const double *torque_i, const double *torque_j)
-{
-  for (int d = 0; d < 3; d++) {
-    f[3 * i + d] += force[d];
-    torque[3 * i + d] += torque_i[d];
-  }
-  if (!to_j) return;
-  for (int d = 0; d < 3; d++) {
-    f[3 * j + d] -= force[d];
-    torque[3 * j + d] += torque_j[d];
-  }
-}
-
-// Forces, torques and history of a batch to the atoms and the contacts, in gather order. A free
-// function with restrict pointers and no calls: the compiler need not reload the batch after every
-// store to f.
-void scatter_batch(const ContactBatch *__restrict b, int count, double *__restrict f, double *__restrict torque,
-                   int nlocal, int newton_pair)
-{
-  for (int k = 0; k < count; k++) {
-    const int i = b->atoms[k][0], j = b->atoms[k][1];
-    b->store_history(k, b->history_location[k]);
-    const double force_on_i[3] = {b->fx[k], b->fy[k], b->fz[k]};
-    const double torque_on_i[3] = {b->tix[k], b->tiy[k], b->tiz[k]};
-    const double torque_on_j[3] = {b->tjx[k], b->tjy[k], b->tjz[k]};
-    add_pair_loads(f, torque, i, j, newton_pair || j < nlocal, force_on_i, torque_on_i, torque_on_j);
-  }
-}
-}    // namespace
-
-void PairGranHertzMindlin::compute_batched(int eflag, const double *gradient, bool affine)
-{
-  if (!batch) batch = std::make_unique<ContactBatch>();
-  batch_parameters.dt = dt;
-  for (int k = 0; k < 6; k++) batch_parameters.gradient[k] = gradient[k];
-  batch_parameters.affine = affine;
-  batch_parameters.rescale = options.rescale;
-  batch_parameters.coulomb_total = options.coulomb_total;
-  batch_parameters.uniform_coefficients = uniform_coefficients();
-  batch_parameters.contact_outputs = sum_stiffness || eflag;
-  const isopack::ContactCoefficients &c = contact_coeffs[1][1];
-  batch_parameters.modulus = c.effective_modulus;
-  batch_parameters.shear_modulus = c.effective_shear_modulus;
-  batch_parameters.friction = c.friction;
-  batch_parameters.damping = c.damping_ratio;
-
-  const int count = gather_touching_pairs(eflag);
-  if (count) flush_batch(count, eflag);
-}
-
-bool PairGranHertzMindlin::uniform_coefficients() const
-{
-  const isopack::ContactCoefficients &first = contact_coeffs[1][1];
-  for (int i = 1; i <= atom->ntypes; i++) {
-    for (int j = i; j <= atom->ntypes; j++) {
-      const isopack::ContactCoefficients &c = contact_coeffs[i][j];
-      if (c.effective_modulus != first.effective_modulus || c.effective_shear_modulus != first.effective_shear_modulus ||
-          c.friction != first.friction || c.damping_ratio != first.damping_ratio)
-        return false;
-    }
-  }
-  return true;
-}
-
-// Gathers the touching pairs into the batch, evaluating and emptying it whenever it is full;
-// returns the fill left for the last evaluation.
-int PairGranHertzMindlin::gather_touching_pairs(int eflag)
-{
-  ContactBatch &b = *batch;
-  const double *__restrict vf = atom->v[0];
-  const double *__restrict wf = atom->omega[0];
-  const double *radius = atom->radius;
-  const double *rmass = atom->rmass;
-  const int *type = atom->type;
-  const bool uniform = batch_parameters.uniform_coefficients;
-  int count = 0;
-  for_each_touching_pair([&](int i, int j, double delx, double dely, double delz, double, double *history) {
-    const int k = count++;
-    b.set_atoms(k, i, j);
-    b.history_location[k] = history;
-    b.set_contact(k, delx, dely, delz, &vf[3 * i], &vf[3 * j], &wf[3 * i], &wf[3 * j], radius[i], radius[j], rmass[i],
-                  rmass[j]);
-    if (!uniform) {
-      const isopack::ContactCoefficients &c = contact_coeffs[type[i]][type[j]];
-      b.modulus[k] = c.effective_modulus;
-      b.shear_modulus[k] = c.effective_shear_modulus;
-      b.friction[k] = c.friction;
-      b.damping[k] = c.damping_ratio;
-    }
-    b.load_history(k, history);
-    if (count == BATCH) {
-      flush_batch(count, eflag);
-      count = 0;
-    }
-  });
-  return count;
-}
-
-// Evaluates the batch and scatters its results in gather order, so that every sum on an atom is
-// accumulated in the order of the scalar loop (bitwise the same forces).
-void PairGranHertzMindlin::flush_batch(int count, int eflag)
-{
-  ContactBatch &b = *batch;
-  evaluate_batch(&b, count, batch_parameters);
-  scatter_batch(&b, count, atom->f[0], atom->torque[0], atom->nlocal, force->newton_pair);
-  // after the scatter, in the same order: the sums are the scalar loop's
-  if (sum_stiffness || evflag)
-    for (int k = 0; k < count; k++) tally_batch_entry(k, eflag);
-}
-
-void PairGranHertzMindlin::tally_batch_entry(int k, int eflag)
-{
-  const ContactBatch &b = *batch;
-  const int i = b.atoms[k][0], j = b.atoms[k][1];
-  const int nlocal = atom->nlocal;
-  const int newton_pair = force->newton_pair;
-  const tagint *tag = atom->tag;
-  if (sum_stiffness && (newton_pair || j < nlocal || tag[i] < tag[j])) {
-    const double normal[3] = {b.nx[k], b.ny[k], b.nz[k]};
-    stiffness_sums.add_contact_radius(b.contact_radius[k], b.overlap[k], b.distance[k], normal);
-  }
-  if (!evflag) return;
-  double energy = 0.0;
-  if (eflag) {
-    isopack::ContactForce contact;
-    contact.normal_force = b.normal_force[k];
-    contact.tangential_force = {b.history[k][0], b.history[k][1], b.history[k][2]};
-    contact.tangential_stiffness = b.history[k][3];
-    energy = isopack::contact_energy(contact, b.overlap[k]);
-  }
-  ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, b.fx[k], b.fy[k], b.fz[k], b.separation[k][0],
-               b.separation[k][1], b.separation[k][2]);
-}
-
-void PairGranHertzMindlin::compute_scalar(int eflag, const double *gradient, bool affine, bool advance)
-{
-  double **v = atom->v;
-  double **omega = atom->omega;
-  const double *radius = atom->radius;
-  const double *rmass = atom->rmass;
-  const int *type = atom->type;
-  const tagint *tag = atom->tag;
-  const int nlocal = atom->nlocal;
-  const int newton_pair = force->newton_pair;
-
-  for_each_touching_pair([&](int i, int j, double delx, double dely, double delz, double rsq, double *history_values) {
-    const double distance = std::sqrt(rsq);
-    const isopack::Grain grain_i = {{v[i][0], v[i][1], v[i][2]}, {omega[i][0], omega[i][1], omega[i][2]},
-                                    radius[i], rmass[i]};
-    const isopack::Grain grain_j = {{v[j][0], v[j][1], v[j][2]}, {omega[j][0], omega[j][1], omega[j][2]},
-                                    radius[j], rmass[j]};
-    const Vec delta = {delx, dely, delz};
-    const Vec affine_velocity = affine ? isopack::affine_velocity(gradient, delta) : Vec{0.0, 0.0, 0.0};
-    const ContactState state = isopack::contact_state(delta, distance, grain_i, grain_j, affine_velocity);
-
-    TangentialHistory contact_history = TangentialHistory::load(history_values);
-    const isopack::ContactForce contact =
-        isopack::evaluate_contact(contact_coeffs[type[i]][type[j]], options, state, dt, contact_history, advance);
-    if (advance) contact_history.store(history_values);
-
-    const isopack::GrainLoads loads = isopack::grain_loads(state, contact);
-    const Vec total = loads.force_on_i;
-    const double force_on_i[3] = {total.x, total.y, total.z};
-    const double torque_on_i[3] = {loads.torque_on_i.x, loads.torque_on_i.y, loads.torque_on_i.z};
-    const double torque_on_j[3] = {loads.torque_on_j.x, loads.torque_on_j.y, loads.torque_on_j.z};
-    add_pair_loads(atom->f[0], atom->torque[0], i, j, newton_pair || j < nlocal, force_on_i, torque_on_i,
-                   torque_on_j);
-
-    const bool counted = newton_pair || j < nlocal || tag[i] < tag[j];
-    if (sum_stiffness && counted) {
-      const double normal[3] = {state.normal.x, state.normal.y, state.normal.z};
-      stiffness_sums.add_contact_radius(contact.contact_radius, state.overlap, distance, normal);
-    }
-    if (options.track_dissipation && advance && counted)
-      local_dissipation += contact.dissipation_rate * dt + contact.stiffness_loss;
-
-    const double energy = eflag || recording ? isopack::contact_energy(contact, state.overlap) : 0.0;
-    if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, total.x, total.y, total.z, delx, dely, delz);
-    if (recording) record_contact(i, j, tag, counted, state, contact, energy);
-  });
 }
 
 void PairGranHertzMindlin::note_coincident(int i, int j)
@@ -666,32 +314,6 @@ void PairGranHertzMindlin::check_coincident()
   } else if (coincident[0]) {
     error->one(FLERR, message, coincident[0], coincident[1], update->ntimestep);
   }
-}
-
-void PairGranHertzMindlin::record_contact(int i, int j, const tagint *tag, bool counted,
-                                          const ContactState &state, const isopack::ContactForce &contact,
-                                          double energy)
-{
-  isopack::ContactRecord record;
-  record.i = i;
-  record.j = j;
-  record.tag_i = tag[i];
-  record.tag_j = tag[j];
-  record.normal_force = contact.normal_force;
-  record.viscous_force = contact.viscous_force;
-  record.tangential[0] = contact.tangential_force.x;
-  record.tangential[1] = contact.tangential_force.y;
-  record.tangential[2] = contact.tangential_force.z;
-  record.overlap = state.overlap;
-  record.normal[0] = state.normal.x;
-  record.normal[1] = state.normal.y;
-  record.normal[2] = state.normal.z;
-  record.tangential_stiffness = contact.tangential_stiffness;
-  record.energy = energy;
-  record.sliding = contact.sliding;
-  // With newton off a contact with a ghost j is seen by the owners of both atoms.
-  record.counted = counted;
-  records.push_back(record);
 }
 
 void PairGranHertzMindlin::transfer_history(double *source, double *target, int, int)
@@ -789,3 +411,4 @@ double PairGranHertzMindlin::memory_usage()
 {
   return static_cast<double>(records.capacity() * sizeof(isopack::ContactRecord));
 }
+

@@ -1,6 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    IsoPack: pair style gran/hertz/mindlin (doc/pair_gran_hertz_mindlin.md)
-   The contact law itself is in contact_law.h; this class is the LAMMPS bookkeeping.
+   The contact law itself is in contact_law.h; this class is the LAMMPS bookkeeping, in
+   pair_gran_hertz_mindlin.cpp (plumbing), _batched.cpp, _scalar.cpp and _near.cpp (its loops).
 ------------------------------------------------------------------------- */
 
 #ifdef PAIR_CLASS
@@ -14,14 +15,18 @@ PairStyle(gran/hertz/mindlin,PairGranHertzMindlin);
 
 #include "pair.h"
 
-#include "cell_controller.h"
-#include "contact_batch.h"
 #include "contact_law.h"
 #include "contact_record.h"
 
 #include <memory>
 #include <string>
 #include <vector>
+
+namespace isopack {
+struct AffineStiffnessSums;    // cell_controller.h
+struct BatchParameters;        // contact_batch.h
+struct ContactBatch;
+}    // namespace isopack
 
 namespace LAMMPS_NS {
 
@@ -61,11 +66,11 @@ class PairGranHertzMindlin : public Pair {
   }
   // fix press/quasistatic calls this in its init(): every force evaluation then also sums what the
   // cell's affine stiffness needs, instead of the fix looping over the pairs again.
-  void request_stiffness_sums() { sum_stiffness = true; }
+  void request_stiffness_sums();
   // The sums of the force evaluation of `step` on this rank (each contact once), or nullptr.
   const isopack::AffineStiffnessSums *stiffness_sums_of_step(bigint step) const
   {
-    return sum_stiffness && stiffness_sums_timestep == step ? &stiffness_sums : nullptr;
+    return sum_stiffness && stiffness_sums_timestep == step ? stiffness_sums.get() : nullptr;
   }
   double youngs_modulus(int type) const { return youngs_pair[type][type]; }
   double poisson_ratio(int type) const { return poisson_pair[type][type]; }
@@ -93,11 +98,11 @@ class PairGranHertzMindlin : public Pair {
   std::vector<isopack::ContactRecord> records;
   bigint records_timestep;
   bool sum_stiffness;
-  isopack::AffineStiffnessSums stiffness_sums;
+  std::unique_ptr<isopack::AffineStiffnessSums> stiffness_sums;
   bigint stiffness_sums_timestep;
   // Made on the first batched step only: set-up runs and recording runs never need it.
   std::unique_ptr<isopack::ContactBatch> batch;
-  isopack::BatchParameters batch_parameters;
+  std::unique_ptr<isopack::BatchParameters> batch_parameters;
   // The pairs of the neighbour list that may touch, flattened (update_near_pairs()).
   struct NearPairs {
     // the atoms, and their contact flag and history in fix NEIGH_HISTORY's arrays (which it remakes only

@@ -1,0 +1,154 @@
+/* ----------------------------------------------------------------------
+   IsoPack: pair style gran/hertz/mindlin (doc/pair_gran_hertz_mindlin.md), its batched loop.
+   The common time step (advance, no records, no dissipation tally) evaluates the touching pairs in
+   batches: a scalar pass gathers them into structure-of-arrays form (contact_batch.h), a loop over
+   the batch calls the stages of the law (contact_law.h), vectorised by the compiler, and a scalar
+   pass scatters forces, torques and history in the original order, so that every sum is accumulated
+   in the same order as by the scalar loop (pair_gran_hertz_mindlin_scalar.cpp): the same bits.
+------------------------------------------------------------------------- */
+
+#include "pair_gran_hertz_mindlin_loops.h"
+
+#include "cell_controller.h"
+#include "contact_batch.h"
+
+#include "atom.h"
+#include "force.h"
+
+using namespace LAMMPS_NS;
+
+namespace {
+
+using isopack::BATCH;
+using isopack::BatchParameters;
+using isopack::ContactBatch;
+
+ISOPACK_BATCH_CLONES
+void evaluate_batch(ContactBatch *__restrict b, int n, const BatchParameters &p)
+{
+  isopack::evaluate_batch_kernel(b, n, p);
+}
+
+// Forces, torques and history of a batch to the atoms and the contacts, in gather order. A free
+// function with restrict pointers and no calls: the compiler need not reload the batch after every
+// store to f.
+void scatter_batch(const ContactBatch *__restrict b, int count, double *__restrict f, double *__restrict torque,
+                   int nlocal, int newton_pair)
+{
+  for (int k = 0; k < count; k++) {
+    const int i = b->atoms[k][0], j = b->atoms[k][1];
+    b->store_history(k, b->history_location[k]);
+    const double force_on_i[3] = {b->fx[k], b->fy[k], b->fz[k]};
+    const double torque_on_i[3] = {b->tix[k], b->tiy[k], b->tiz[k]};
+    const double torque_on_j[3] = {b->tjx[k], b->tjy[k], b->tjz[k]};
+    add_pair_loads(f, torque, i, j, newton_pair || j < nlocal, force_on_i, torque_on_i, torque_on_j);
+  }
+}
+}    // namespace
+
+void PairGranHertzMindlin::compute_batched(int eflag, const double *gradient, bool affine)
+{
+  if (!batch) {
+    batch = std::make_unique<ContactBatch>();
+    batch_parameters = std::make_unique<BatchParameters>();
+  }
+  batch_parameters->dt = dt;
+  for (int k = 0; k < 6; k++) batch_parameters->gradient[k] = gradient[k];
+  batch_parameters->affine = affine;
+  batch_parameters->rescale = options.rescale;
+  batch_parameters->coulomb_total = options.coulomb_total;
+  batch_parameters->uniform_coefficients = uniform_coefficients();
+  batch_parameters->contact_outputs = sum_stiffness || eflag;
+  const isopack::ContactCoefficients &c = contact_coeffs[1][1];
+  batch_parameters->modulus = c.effective_modulus;
+  batch_parameters->shear_modulus = c.effective_shear_modulus;
+  batch_parameters->friction = c.friction;
+  batch_parameters->damping = c.damping_ratio;
+
+  const int count = gather_touching_pairs(eflag);
+  if (count) flush_batch(count, eflag);
+}
+
+bool PairGranHertzMindlin::uniform_coefficients() const
+{
+  const isopack::ContactCoefficients &first = contact_coeffs[1][1];
+  for (int i = 1; i <= atom->ntypes; i++) {
+    for (int j = i; j <= atom->ntypes; j++) {
+      const isopack::ContactCoefficients &c = contact_coeffs[i][j];
+      if (c.effective_modulus != first.effective_modulus || c.effective_shear_modulus != first.effective_shear_modulus ||
+          c.friction != first.friction || c.damping_ratio != first.damping_ratio)
+        return false;
+    }
+  }
+  return true;
+}
+
+// Gathers the touching pairs into the batch, evaluating and emptying it whenever it is full;
+// returns the fill left for the last evaluation.
+int PairGranHertzMindlin::gather_touching_pairs(int eflag)
+{
+  ContactBatch &b = *batch;
+  const double *__restrict vf = atom->v[0];
+  const double *__restrict wf = atom->omega[0];
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *type = atom->type;
+  const bool uniform = batch_parameters->uniform_coefficients;
+  int count = 0;
+  for_each_touching_pair([&](int i, int j, double delx, double dely, double delz, double, double *history) {
+    const int k = count++;
+    b.set_atoms(k, i, j);
+    b.history_location[k] = history;
+    b.set_contact(k, delx, dely, delz, &vf[3 * i], &vf[3 * j], &wf[3 * i], &wf[3 * j], radius[i], radius[j], rmass[i],
+                  rmass[j]);
+    if (!uniform) {
+      const isopack::ContactCoefficients &c = contact_coeffs[type[i]][type[j]];
+      b.modulus[k] = c.effective_modulus;
+      b.shear_modulus[k] = c.effective_shear_modulus;
+      b.friction[k] = c.friction;
+      b.damping[k] = c.damping_ratio;
+    }
+    b.load_history(k, history);
+    if (count == BATCH) {
+      flush_batch(count, eflag);
+      count = 0;
+    }
+  });
+  return count;
+}
+
+// Evaluates the batch and scatters its results in gather order, so that every sum on an atom is
+// accumulated in the order of the scalar loop (bitwise the same forces).
+void PairGranHertzMindlin::flush_batch(int count, int eflag)
+{
+  ContactBatch &b = *batch;
+  evaluate_batch(&b, count, *batch_parameters);
+  scatter_batch(&b, count, atom->f[0], atom->torque[0], atom->nlocal, force->newton_pair);
+  // after the scatter, in the same order: the sums are the scalar loop's
+  if (sum_stiffness || evflag)
+    for (int k = 0; k < count; k++) tally_batch_entry(k, eflag);
+}
+
+void PairGranHertzMindlin::tally_batch_entry(int k, int eflag)
+{
+  const ContactBatch &b = *batch;
+  const int i = b.atoms[k][0], j = b.atoms[k][1];
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const tagint *tag = atom->tag;
+  if (sum_stiffness && (newton_pair || j < nlocal || tag[i] < tag[j])) {
+    const double normal[3] = {b.nx[k], b.ny[k], b.nz[k]};
+    stiffness_sums->add_contact_radius(b.contact_radius[k], b.overlap[k], b.distance[k], normal);
+  }
+  if (!evflag) return;
+  double energy = 0.0;
+  if (eflag) {
+    isopack::ContactForce contact;
+    contact.normal_force = b.normal_force[k];
+    contact.tangential_force = {b.history[k][0], b.history[k][1], b.history[k][2]};
+    contact.tangential_stiffness = b.history[k][3];
+    energy = isopack::contact_energy(contact, b.overlap[k]);
+  }
+  ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, b.fx[k], b.fy[k], b.fz[k], b.separation[k][0],
+               b.separation[k][1], b.separation[k][2]);
+}

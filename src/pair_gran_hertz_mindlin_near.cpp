@@ -1,0 +1,91 @@
+/* ----------------------------------------------------------------------
+   IsoPack: pair style gran/hertz/mindlin (doc/pair_gran_hertz_mindlin.md), its near-pair list:
+   the pairs of LAMMPS's half list that may touch, flattened, and when to make them again.
+------------------------------------------------------------------------- */
+
+#include "pair_gran_hertz_mindlin_loops.h"
+
+#include "atom.h"
+#include "fix_neigh_history.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+
+namespace {
+// Largest square of the change of one coordinate: |x - x0|^2 <= 3 times this for every atom. One
+// contiguous loop over the coordinates, so that it vectorises.
+ISOPACK_BATCH_CLONES
+double largest_coordinate_change_sq(const double *__restrict now, const double *__restrict then, int n)
+{
+  double largest = 0.0;
+#pragma omp simd reduction(max : largest)
+  for (int k = 0; k < n; k++) {
+    const double change = now[k] - then[k];
+    largest = change * change > largest ? change * change : largest;
+  }
+  return largest;
+}
+}    // namespace
+
+// The pairs of the half neighbour list that may touch before the list is next made, flattened in
+// (ii, jj) order. Flat, so that the walk is a single loop, without the inner loop per atom i whose
+// exit, at a different count for every atom, the branch predictor misses. Near, so that the walk
+// skips most pairs that do not touch (a third of LAMMPS's list in a dense packing): a pair is kept
+// if its gap is below a margin (a fraction of the skin) when the list is made, and the list is made
+// again when LAMMPS rebuilds its own (neighbor->ago is 0 on the step of a build; every set-up too,
+// since neighbor->ncalls restarts at each run) or when some atom, local or ghost, has moved by half
+// the margin, so that no pair left out can touch. The margin grows where that happens within a few
+// steps, up to the skin (all of LAMMPS's list, no check), and shrinks where the list lives long.
+// `pair_style ... near no` makes the margin the skin: the walk then covers LAMMPS's whole list.
+void PairGranHertzMindlin::update_near_pairs()
+{
+  NearPairs &near = near_pairs;
+  const double skin = neighbor->skin;
+  if (!near.enabled) near.margin = skin;
+  else if (near.margin == 0.0) near.margin = skin / 8.0;
+  else if (update->setupflag) near.margin = MIN(MAX(near.margin, skin / 32.0), skin);    // the skin may have changed
+  const int coordinates = 3 * (atom->nlocal + atom->nghost);
+  near.evaluations++;
+  const bool list_rebuilt = neighbor->ago == 0 || update->setupflag || near.source != list;
+  if (!list_rebuilt && near.margin >= skin) return;
+  if (!list_rebuilt && static_cast<int>(near.positions.size()) == coordinates &&
+      12.0 * largest_coordinate_change_sq(atom->x[0], near.positions.data(), coordinates) <=
+          near.margin * near.margin)
+    return;
+  if (!list_rebuilt && near.evaluations < 25) near.margin = MIN(2.0 * near.margin, skin);
+  else if (near.evaluations > 1000) near.margin = MAX(0.5 * near.margin, skin / 32.0);
+  make_near_pairs();
+}
+
+void PairGranHertzMindlin::make_near_pairs()
+{
+  NearPairs &near = near_pairs;
+  near.source = list;
+  near.evaluations = 0;
+  near.pairs.clear();
+  const bool whole_list = near.margin >= neighbor->skin;
+  const double *xf = atom->x[0];
+  const double *radius = atom->radius;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double delx = xf[3 * i + 0] - xf[3 * j + 0];
+      const double dely = xf[3 * i + 1] - xf[3 * j + 1];
+      const double delz = xf[3 * i + 2] - xf[3 * j + 2];
+      const double reach = radius[i] + radius[j] + near.margin;
+      if (whole_list || delx * delx + dely * dely + delz * delz < reach * reach) {
+        near.pairs.push_back({i, j, &fix_history->firstflag[i][jj], &fix_history->firstvalue[i][HISTORY_SIZE * jj]});
+      } else if (fix_history->firstflag[i][jj]) {
+        // apart by more than the margin: as the walk would, it comes apart
+        fix_history->firstflag[i][jj] = 0;
+        for (int m = 0; m < HISTORY_SIZE; m++) fix_history->firstvalue[i][HISTORY_SIZE * jj + m] = 0.0;
+      }
+    }
+  }
+  if (whole_list) near.positions.clear();
+  else near.positions.assign(xf, xf + 3 * (atom->nlocal + atom->nghost));
+}
