@@ -1,9 +1,30 @@
 """Progress of running decks: LAMMPS's screen lines, one line per event, prefixed by the job."""
+import os
+import re
 import sys
 import threading
 import time
 
-THERMO_FIELDS = ("step", "P", "phi", "z", "stress_error", "force", "energy", "settled")
+from . import paths
+
+# The entries of system.lmp's thermo_style that are not fix press/quasistatic's vector; that vector's
+# entries go by their names, f_cell[${cell_NAME}] (lammps-inputs/cell_outputs.lmp).
+THERMO_NAMES = {"step": "step", "v_Pcell": "P", "f_cell": "settled"}
+
+
+def thermo_fields(deck_text):
+    """The names of the columns of a deck's `thermo_style custom` line, in order."""
+    text = re.sub(r"&\s*\n", " ", deck_text)
+    line = next(l for l in text.splitlines() if l.split()[:2] == ["thermo_style", "custom"])
+    fields = []
+    for entry in line.split("#")[0].split()[2:]:
+        named = re.fullmatch(r"f_cell\[\$\{cell_(\w+)\}\]", entry)
+        fields.append(named[1] if named else THERMO_NAMES[entry])
+    return tuple(fields)
+
+
+with open(os.path.join(paths.deck_dir(), "system.lmp")) as _deck:
+    THERMO_FIELDS = thermo_fields(_deck.read())
 
 
 def parse_thermo(line):

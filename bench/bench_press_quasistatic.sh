@@ -47,12 +47,16 @@ timestep ${DT}
 neighbor 1e-4 bin
 fix nve all nve/sphere
 fix cell all press/quasistatic iso 1e4 imax 0.1
+include $ROOT/lammps-inputs/cell_outputs.lmp
 variable equilibrium equal f_cell
 fix stop all halt 100 v_equilibrium == 1 error continue
 thermo 10000
-thermo_style custom step f_cell f_cell[1] f_cell[8] f_cell[10] f_cell[11] f_cell[12] f_cell[14]
+thermo_style custom step f_cell f_cell[\${cell_sigma1}] f_cell[\${cell_force}] f_cell[\${cell_stress_error}] &
+  f_cell[\${cell_energy}] f_cell[\${cell_phi}] f_cell[\${cell_z}]
 run 3000000
-print "PREPARED step \$(step) equilibrium \$(f_cell) phi \$(f_cell[12]) z \$(f_cell[14])"
+variable phi_now equal f_cell[\${cell_phi}]
+variable z_now equal f_cell[\${cell_z}]
+print "PREPARED step \$(step) equilibrium \$(f_cell) phi \$(v_phi_now) z \$(v_z_now)"
 unfix stop
 unfix cell
 thermo_style custom step pe

@@ -3,6 +3,8 @@
 ------------------------------------------------------------------------- */
 
 #include "fix_press_quasistatic.h"
+
+#include "press_quasistatic_outputs.h"
 #include "pair_gran_hertz_mindlin.h"
 
 #include "atom.h"
@@ -159,6 +161,7 @@ FixPressQuasistatic::FixPressQuasistatic(LAMMPS *lmp, int narg, char **arg) :
   scalar_flag = 1;
   vector_flag = 1;
   size_vector = VECTOR_SIZE;
+  static_assert(VECTOR_SIZE == isopack::press_output::COUNT, "one name per output (press_quasistatic_outputs.h)");
   global_freq = 1;
   extscalar = 0;
   extvector = 0;
@@ -533,7 +536,7 @@ void FixPressQuasistatic::measure_contacts()
   global.contacts = total[4];
   const double trace = contact_stress[0] + contact_stress[1] + contact_stress[2];
   isopack::affine_stiffness(global, trace, stiffness);
-  // z = 2 N_c / n over the group, as compute packing counts it; the cell's stiffness above is that of
+  // z = 2 N_c / n over the group, as every other entry; the cell's stiffness above is that of
   // every contact (the stress is the whole cell's)
   double group_contacts = global.contacts;
   if (igroup != 0) {    // a group other than all
@@ -579,7 +582,7 @@ isopack::AffineStiffnessSums FixPressQuasistatic::sum_contacts() const
   return sums;
 }
 
-// This rank's share of the contacts between two grains of the group (as compute packing counts them).
+// This rank's share of the overlapping pairs of two grains of the group.
 double FixPressQuasistatic::count_group_contacts() const
 {
   const int *mask = atom->mask;
@@ -684,44 +687,46 @@ double FixPressQuasistatic::compute_scalar()
   return report.equilibrium() ? 1.0 : 0.0;
 }
 
+// n is 0-based; the names (press_quasistatic_outputs.h) are the 1-based indices of f_ID[i].
 double FixPressQuasistatic::compute_vector(int n)
 {
+  using namespace isopack::press_output;
   const double pressure_now = mean_target();
-  switch (n) {
-    case 0:
-    case 1:
-    case 2:
-      return stress[n];
-    case 3:
-    case 4:
-    case 5:
-      return strain_rate[n - 3];
-    case 6: {
+  switch (n + 1) {
+    case SIGMA1:
+    case SIGMA2:
+    case SIGMA3:
+      return stress[n + 1 - SIGMA1];
+    case RATE1:
+    case RATE2:
+    case RATE3:
+      return strain_rate[n + 1 - RATE1];
+    case INERTIA: {
       const double fastest = std::max({std::fabs(strain_rate[0]), std::fabs(strain_rate[1]), std::fabs(strain_rate[2])});
       return isopack::inertia_number(fastest, pressure_now / force->nktv2p, mean_diameter, mean_mass / force->ftm2v);
     }
-    case 7:
+    case FORCE:
       return report.force_ratio;
-    case 8:
+    case MOMENT:
       return report.moment_ratio;
-    case 9:
+    case STRESS_ERROR:
       return report.stress_error;
-    case 10:
+    case ENERGY:
       return report.energy_ratio;
-    case 11:
+    case PHI:
       return solid_fraction;
-    case 12:
+    case SPIN_RELEASES:
       return static_cast<double>(spin_releases);
-    case 13:
+    case COORDINATION:
       return coordination;
-    case 14:
+    case ROTATIONAL_ENERGY:
       return rotational_energy_ratio;
-    case 15:
+    case NETWORK_LOSSES:
       return static_cast<double>(network_losses);
-    case 16:
-    case 17:
-    case 18:
-      return stiffness[n - 16];
+    case STIFFNESS1:
+    case STIFFNESS2:
+    case STIFFNESS3:
+      return stiffness[n + 1 - STIFFNESS1];
     default:
       return 0.0;
   }

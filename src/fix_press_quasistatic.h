@@ -39,7 +39,7 @@ class FixPressQuasistatic : public Fix {
   void write_restart(FILE *) override;
   void restart(char *) override;
 
-  static constexpr int VECTOR_SIZE = 19;
+  static constexpr int VECTOR_SIZE = 19;    // press_output::COUNT (press_quasistatic_outputs.h)
   static constexpr int RESTART_SIZE = 17;
 
  private:

@@ -3,6 +3,8 @@
 // at 10 kPa, split run = continuous run, restart continuity, 1 rank = 2 ranks, and bad input.
 #include "lammps_session.h"
 
+#include "press_quasistatic_outputs.h"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -25,11 +27,8 @@ constexpr double YOUNGS = 70e9, POISSON = 0.3, DIAMETER = 1e-3, DENSITY = 2500.0
 const double PLANE_MODULUS = YOUNGS / (1.0 - POISSON * POISSON);
 const double MASS = DENSITY * M_PI * DIAMETER * DIAMETER * DIAMETER / 6.0;
 
-// vector indices, 1-based (doc/fix_press_quasistatic.md)
-enum {
-  SIGMA1 = 1, SIGMA2, SIGMA3, RATE1, RATE2, RATE3, INERTIA, FORCE, MOMENT, STRESS_ERROR, ENERGY, PHI,
-  SPIN_RELEASES, COORDINATION, ROTATIONAL_ENERGY, NETWORK_LOSSES, STIFFNESS1, STIFFNESS2, STIFFNESS3
-};
+// vector indices, 1-based, by name (press_quasistatic_outputs.h)
+using namespace isopack::press_output;
 
 std::string num(double x)
 {
@@ -643,6 +642,41 @@ TEST(PressQuasistatic, CoordinationIsThatOfTheGroup)
     EXPECT_GT(contacts, last_id / 2) << "a jammed packing";    // z = 1.9 in the first half, 5.8 in all
     EXPECT_DOUBLE_EQ(entry(s, COORDINATION), 2.0 * contacts / last_id) << "group of the first " << last_id;
   }
+}
+
+// The decks name the fix's outputs with the variables of lammps-inputs/cell_outputs.lmp: the same
+// names and indices as the fix's table, or the expected file is printed (paste it over the old one).
+TEST(PressQuasistatic, OutputNamesFileIsTheFixs)
+{
+  std::ifstream file(isopack_test::source_path("lammps-inputs/cell_outputs.lmp"));
+  ASSERT_TRUE(file.good());
+  std::map<std::string, int> in_file;
+  std::string header, line;
+  for (std::string text; std::getline(file, text);) {
+    std::istringstream words(text);
+    std::string command, name, style;
+    int index = 0;
+    if (text.rfind("#", 0) == 0) header += text + "\n";
+    else if (words >> command >> name >> style >> index && command == "variable" && style == "string")
+      in_file[name] = index;
+  }
+  std::map<std::string, int> expected;
+  std::string body;
+  for (const auto &output : NAMES) {
+    expected["cell_" + std::string(output.name)] = output.index;
+    char text[80];
+    std::snprintf(text, sizeof text, "variable cell_%-18s string %d\n", output.name, output.index);
+    body += text;
+  }
+  EXPECT_EQ(in_file, expected) << "lammps-inputs/cell_outputs.lmp should be:\n" << header << body;
+  // and the names work in a deck: f_cell[${cell_phi}] is the solid fraction
+  LammpsSession s;
+  build_crystal(s, "sc", 3);
+  s.commands(material(0.3) + grains(1e-7) + "fix cell all press/quasistatic iso 1e4\ninclude " +
+             isopack_test::source_path("lammps-inputs/cell_outputs.lmp") +
+             "\nvariable phi_named equal f_cell[${cell_phi}]\nrun 0\n");
+  EXPECT_GT(entry(s, PHI), 0.5);
+  EXPECT_DOUBLE_EQ(s.equal("v_phi_named"), entry(s, PHI));
 }
 
 // ---------------------------------------------------------------- bad input
