@@ -46,7 +46,7 @@ for repeat in $(seq 1 "$REPEATS"); do
     # the Pair line: min | avg | max | %varavg | %CPU | %total over ranks; the average, and the CPU
     # time of it (avg x %CPU): on a loaded machine the wall time carries the time spent descheduled
     read -r pair cpu < <(awk -v steps="$STEPS" '/^Loop time of/ {atoms = $(NF - 1)}
-      /^Pair / {printf "%.1f %.1f", $5 * 1e9 / steps / atoms, $5 * $11 / 100 * 1e9 / steps / atoms}' "$log")
+      /^Pair / {printf "%.1f %.1f\n", $5 * 1e9 / steps / atoms, $5 * $11 / 100 * 1e9 / steps / atoms}' "$log")
     first=$(grep -A1 "^ *Step" "$log" | sed -n 2p)
     echo "repeat $repeat  $dir  Pair $pair ns/atom-step (CPU $cpu)  first thermo:$first"
     times[$dir]="${times[$dir]:-} $pair"
