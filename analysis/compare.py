@@ -113,12 +113,14 @@ def compare(reference, run, scales=()):
 
 
 def steps_ratio(reference, run):
-    """Total steps of RUN over those of REF, over the states and samples both hold."""
+    """Total steps of RUN over those of REF, over the states and samples both ran (a cycle started from
+    REF's assembled states has that state with 0 steps: it is left out)."""
     ref_total = run_total = 0.0
     for key in set(reference) & set(run):
         for sample in set(reference[key].get("steps", {})) & set(run[key].get("steps", {})):
-            ref_total += reference[key]["steps"][sample]
-            run_total += run[key]["steps"][sample]
+            if run[key]["steps"][sample] > 0 and reference[key]["steps"][sample] > 0:
+                ref_total += reference[key]["steps"][sample]
+                run_total += run[key]["steps"][sample]
     return run_total / ref_total if ref_total else float("nan")
 
 
