@@ -14,12 +14,15 @@
 #
 # Environment:
 #   SCHEMES  the schemes, each NAME or NAME:VAR=VALUE,VAR=VALUE (deck variables; the first is the
-#            reference and should be paper). Default: "paper drag fire fire3:relax=fire,relax_dtmax=3
-#            cundall". NAME alone is relax NAME.
+#            reference and should be paper). Default: "paper fire cundall dt05:dtfrac=0.05" (dt05: the
+#            decks' time step before 16 Dec 2026). NAME alone is relax NAME.
 #   PARTS    which of A D Acycle Dcycle (default all four; a cycle needs paper's assembled state)
 #   UP       states up (and as many down) in the cycles (default 3)
 #   LMP      the LAMMPS command with the plugin (default: ./isopack lmp); one process at a time
-#   VARS     more -var arguments for every run (e.g. "-var maxsteps 1000000")
+#   VARS     more -var arguments for every run (e.g. "-var maxsteps 1000000"); a scheme's own
+#            variables come first and win (LAMMPS keeps the first -var of a name). The tables in
+#            bench/README.md before "4000 beads: A's cycle" were made with the decks' dtfrac 0.05 of
+#            the time: VARS="-var dtfrac 0.05" (and relax_dtmax 2 for fire) gives them again.
 #   TABLE_ONLY=1  run nothing: the tables of what WORKDIR holds for these SCHEMES
 # Runs that are complete are not run again (the decks resume): delete WORKDIR/<scheme>/ to redo.
 # LAMMPS logs: WORKDIR/logs/<scheme>-<part>-<time>.log (timer breakdowns per state).
@@ -27,7 +30,7 @@ set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 N=${1:-500}
 WORK=${2:-$ROOT/results/bench_relax}
-SCHEMES=${SCHEMES:-"paper drag fire fire3:relax=fire,relax_dtmax=3 cundall"}
+SCHEMES=${SCHEMES:-"paper fire cundall dt05:dtfrac=0.05"}
 PARTS=${PARTS:-"A D Acycle Dcycle"}
 UP=${UP:-3}
 DECKS=$ROOT/lammps-inputs

@@ -220,6 +220,8 @@ def test_unconverged_state_is_recorded_as_such(assembled, tmp_path):
      "cycle.lmp: relax_dtmax must be a number >= 1 (got '0.5')"),
     ("cycle.lmp", {"series": "A", "P0": 1e4, "start": "STATE", "relax_when": "jammed"},
      "cycle.lmp: relax_when must be one of always, stress, auto (got 'jammed')"),
+    ("cycle.lmp", {"series": "A", "P0": 1e4, "start": "STATE", "relax": "fire", "relax_dtmax": 2},
+     "relax_dtmax x dtfrac must be <= 0.2 with relax fire (got relax_dtmax 2, dtfrac 0.15)"),
 ])
 def test_wrong_variables_stop_with_a_message(assembled, tmp_path, deck_name, variables, message):
     variables = dict(variables, dir=str(tmp_path))

@@ -16,14 +16,15 @@ pytestmark = pytest.mark.skipif(not LMP, reason="ISOPACK_LMP is not set: run thr
                                 "eval \"$(./isopack env)\" first")
 P_START = 1e5 / 10 ** 0.5             # state 05 of the fixture
 P0 = 1.02 * P_START / 10 ** 0.5       # cycle.lmp's first level is P0 sqrt(10): a 2 % step up
-STEP = {"start": START, "series": "S", "P0": P0, "Pmax": P0 * 10 ** 0.5}
+# the time step of the measurements below (and of the decks before 16 Dec 2026), FIRE's dtmax with it
+STEP = {"start": START, "series": "S", "P0": P0, "Pmax": P0 * 10 ** 0.5, "dtfrac": 0.05, "relax_dtmax": 2}
 CARRYING_FORCE = 1e-4 * 1.02 * P_START * 1e-3 ** 2    # tol_force P a^2
 STATE = "S-1-01-up"
 
 
 def step(tmp_path, label, **variables):
     run_dir = str(tmp_path / label)
-    status, output = deck("cycle.lmp", run_dir + ".log", dir=run_dir, thermo_every=100000, **STEP, **variables)
+    status, output = deck("cycle.lmp", run_dir + ".log", **{**STEP, "dir": run_dir, "thermo_every": 100000, **variables})
     assert status == 0, output
     return run_dir
 
