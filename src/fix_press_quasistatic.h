@@ -41,6 +41,7 @@ class FixPressQuasistatic : public Fix {
 
   static constexpr int VECTOR_SIZE = 19;    // press_output::COUNT (press_quasistatic_outputs.h)
   static constexpr int RESTART_SIZE = 17;
+  static constexpr const char *AXIS_NAME[3] = {"x", "y", "z"};
 
  private:
   // A prescribed value: a constant or an equal-style variable (v_name).
