@@ -108,7 +108,7 @@ void FixPressQuasistatic::check_time_step()
   if (dt > 0.5 * contact_duration)
     error->all(FLERR, "fix press/quasistatic: the time step {:.4g} is {:.3g} times the duration of a binary contact at "
                       "the imposed pressure {:.4g} (1.2 kappa^-1/2 tau = {:.4g}, doc/study.md); it must be at most "
-                      "0.5 times it (the decks use dtfrac = 0.05)",
+                      "0.5 times it (the decks use dtfrac = 0.15)",
                dt, dt / contact_duration, mean_target(), contact_duration);
 
   // the stiffest contact: largest omega dt over its limit, and its grains
