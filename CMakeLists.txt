@@ -144,8 +144,14 @@ isopack_plugin_module(isopack_mismatch_test ${CMAKE_BINARY_DIR}/mismatch)
 target_compile_definitions(isopack_mismatch_test PRIVATE ISOPACK_PRETEND_BUILT_VERSION="1 Jan 2001")
 isopack_link_fftw(isopack_mismatch_test)
 
-find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec)
-set(ISOPACK_MPIRUN ${MPIEXEC_EXECUTABLE} -np 2 --oversubscribe --allow-run-as-root)
+# the mpirun words of the 2-rank run from their one definition (tools/mpi-prefix, as ./isopack lmp -np
+# and the drivers use them), decided when configuring
+execute_process(COMMAND ${PROJECT_SOURCE_DIR}/tools/mpi-prefix 2 OUTPUT_VARIABLE ISOPACK_MPIRUN
+                OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE mpi_prefix_status)
+if(NOT mpi_prefix_status EQUAL 0 OR ISOPACK_MPIRUN STREQUAL "")
+  message(FATAL_ERROR "tools/mpi-prefix 2 failed (${mpi_prefix_status}): cannot form the 2-rank test command")
+endif()
+string(REPLACE "\n" ";" ISOPACK_MPIRUN "${ISOPACK_MPIRUN}")
 add_test(NAME lammps_np1 COMMAND isopack_lammps_tests)
 add_test(NAME lammps_np2 COMMAND ${ISOPACK_MPIRUN} $<TARGET_FILE:isopack_lammps_tests>)
 set_tests_properties(lammps_np1 lammps_np2 PROPERTIES ENVIRONMENT "LAMMPS_PLUGIN_PATH=")
