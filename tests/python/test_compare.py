@@ -92,3 +92,19 @@ def test_a_state_against_itself_contact_by_contact_differs_nowhere(fixture_run):
     assert differ == 0 and normal == pytest.approx(0.01 * max(n for n, _, _ in contacts.values()) / mean)
     lines = compare.contact_lines(fixture_run, [fixture_run], "A-1-01-up")
     assert lines[-1].split("|")[3:5] == [" 0 ", " 0.0e+00 "]
+
+
+def test_the_committed_validation_rows_give_doc_validations_verdict():
+    """validation/relax1000 (doc/validation.md, "Relaxation schemes and the time step"): A's and D's
+    cycles from paper's assembled states at dtfrac 0.15 differ nowhere beyond 2 standard errors; with
+    FIRE the friction mobilisation M2 does at most of D's states."""
+    root = os.path.join(os.path.dirname(__file__), "..", "..", "validation", "relax1000")
+    paper = compare.values_by_state(os.path.join(root, "paper"))
+    for name, series, most_beyond in (("pair-dt15", "A", 0), ("pair-dt15", "D", 0)):
+        rows = compare.compare(paper, compare.values_by_state(os.path.join(root, name), [series]))
+        beyond = [r for r in rows if not compare.verdict(r[3], r[4], float("nan"))[0]]
+        assert len(rows) >= 6 * 17 and len(beyond) <= most_beyond, (name, series, beyond)
+    fire = compare.compare(paper, compare.values_by_state(os.path.join(root, "pair-fire"), ["D"]))
+    m2 = [r for r in fire if r[2] == "M2"]
+    assert sum(1 for r in m2 if not compare.verdict(r[3], r[4], float("nan"))[0]) >= 10
+    assert max(r[3] for r in m2) > 0.015
