@@ -26,6 +26,7 @@ import sys
 
 import numpy as np
 
+from .cycles import sample_average
 from .readers import read_dump, read_summary, state_paths
 from .summary import STEM
 
@@ -76,12 +77,10 @@ def values_by_state(run_dir, series=None):
 
 
 def mean_and_error(values):
-    """Mean, its standard error (sd / sqrt(n), ddof 1) and n of the finite values."""
-    data = np.asarray([v for v in values if np.isfinite(v)], float)
-    if len(data) == 0:
-        return float("nan"), float("nan"), 0
-    error = float(np.std(data, ddof=1) / np.sqrt(len(data))) if len(data) > 1 else float("nan")
-    return float(np.mean(data)), error, len(data)
+    """Mean, its standard error (sample sd / sqrt(n)) and n of the finite values."""
+    count = int(np.count_nonzero(np.isfinite(np.asarray(values, float))))
+    mean, spread = sample_average(values)
+    return mean, (spread / np.sqrt(count) if count > 1 else float("nan")), count
 
 
 def difference(reference, other):
@@ -229,9 +228,8 @@ def main(argv=None):
         return 0
     reference = values_by_state(args.reference, args.series)
     scales = [values_by_state(path, args.series) for path in args.scale]
-    for path in args.scale:
-        print("\n".join(summary_lines(f"scale {path}", compare(reference, values_by_state(path, args.series)),
-                                      steps_ratio(reference, values_by_state(path, args.series)))) + "\n")
+    for path, scale in zip(args.scale, scales):
+        print("\n".join(summary_lines(f"scale {path}", compare(reference, scale), steps_ratio(reference, scale))) + "\n")
     for path in args.runs:
         run = values_by_state(path, args.series)
         rows = compare(reference, run, scales)
