@@ -1,4 +1,4 @@
-"""Cost of the stiffness-matrix moduli (analysis/moduli.py, doc/moduli.md) on a 4000-grain state and on
+"""Cost of the stiffness-matrix moduli (analysis/isopack_analysis/moduli.py, doc/moduli.md) on a 4000-grain state and on
 its 2 x 2 x 2 replica (32 000 grains, the same periodic equilibrium state, so the same moduli).
 
     /usr/bin/python3 bench/bench_moduli.py [RUN_DIR STATE]      # default results/n4000-D D-1-00-assemble
@@ -12,12 +12,12 @@ import os
 import sys
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "analysis"))
 
 import numpy as np  # noqa: E402
 
-from analysis import moduli  # noqa: E402
-from analysis.state import Material, load_state, replicate  # noqa: E402
+from isopack_analysis import moduli  # noqa: E402
+from isopack_analysis.state import Material, load_state, replicate  # noqa: E402
 
 GLASS = Material(70e9, 0.3)
 

@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-if ROOT not in sys.path:
-    sys.path.insert(0, ROOT)
+PYTHON_DIR = os.path.join(ROOT, "analysis")    # holds the package isopack_analysis; ./isopack env puts it on PYTHONPATH
+if PYTHON_DIR not in sys.path:
+    sys.path.insert(0, PYTHON_DIR)
 
 FIXTURE_RUN = os.path.join(ROOT, "tests", "python", "fixtures", "run")
 
@@ -27,7 +28,7 @@ def fixture_run():
 @pytest.fixture(scope="session")
 def analysed_fixture(tmp_path_factory):
     """The whole command line once on the fixture run: report, tables, every figure."""
-    from analysis.cli import main
+    from isopack_analysis.cli import main
     out = str(tmp_path_factory.mktemp("analysis"))
     assert main([FIXTURE_RUN, "--out", out]) == 0
     return out

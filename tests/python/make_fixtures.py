@@ -9,7 +9,7 @@ sigma = P (the virial of eq. 5) at once. The pressure history is a short cycle, 
 Series A0 is that frictionless cycle as it is (T = 0). Series A re-uses the same geometries (two
 samples) with SYNTHETIC tangential forces: random directions normal to n, |T| <= mu N, some at the
 Coulomb limit. They give M1, M2 and Z~(5/3) something to measure but are not in force or torque balance.
-The summary.tsv values are computed here by this script's own code, independently of analysis/.
+The summary.tsv values are computed here by this script's own code, independently of isopack_analysis.
 
 Run: /usr/bin/python3 tests/python/make_fixtures.py   (about half a minute; deterministic)
 """

@@ -12,10 +12,10 @@ import subprocess
 import numpy as np
 import pytest
 
-from analysis.launch import mpi_prefix
-from analysis.metrics import state_metrics
-from analysis.readers import read_dump, read_summary, state_paths
-from analysis.state import Material, load_state
+from isopack_analysis.launch import mpi_prefix
+from isopack_analysis.metrics import state_metrics
+from isopack_analysis.readers import read_dump, read_summary, state_paths
+from isopack_analysis.state import Material, load_state
 
 STATE = "A0-1-00-assemble"
 # compute packing's global vector, 1-based (doc/compute_packing.md) -> the Python name

@@ -12,7 +12,7 @@ import time
 import numpy as np
 import pytest
 
-from analysis import deckvars, launch, paths, progress, readers, runner, runrecord, summary
+from isopack_analysis import deckvars, jobs, launch, paths, progress, readers, runner, runrecord, summary
 
 LMP = os.environ.get("ISOPACK_LMP")
 pytestmark = pytest.mark.skipif(not LMP, reason="ISOPACK_LMP is not set: run through ./isopack test, or "
@@ -299,7 +299,7 @@ def test_summary_is_rebuilt_from_complete_states_only(assembled, tmp_path):
 
 
 def test_cycle_pressures_match_the_deck():
-    levels = runner.cycle_pressures(1e3, 1e8)
+    levels = jobs.cycle_pressures(1e3, 1e8)
     assert len(levels) == 21 and levels[10] == pytest.approx(1e8) and levels[-1] == 1e3
     assert all(b / a == pytest.approx(10 ** 0.5) for a, b in zip(levels[:10], levels[1:11]))
 
@@ -354,7 +354,7 @@ def test_decompression_that_broke_the_network_no_longer_does(tmp_path, imax_cont
     ("cycle.lmp", "relax", "FIRE"), ("assemble.lmp", "relax_cundall", "1"),
 ])
 def test_decks_and_drivers_refuse_a_variable_in_the_same_words(tmp_path, deck_name, name, value, ranks):
-    """check_variables (C++, in the decks, on every rank) and analysis.deckvars (the drivers' --var)."""
+    """check_variables (C++, in the decks, on every rank) and isopack_analysis.deckvars (the drivers' --var)."""
     if ranks == 2 and shutil.which("mpirun") is None:
         pytest.skip("mpirun is not installed")
     (expected,) = deckvars.problems({name: value}, [deck_name])
@@ -396,8 +396,8 @@ def test_the_runner_gives_each_deck_its_own_variables(assembled, tmp_path):
     states), with variables of both decks: each deck gets its own, the run is recorded."""
     run_dir = str(tmp_path / "run")
     shutil.copytree(os.path.join(assembled, "states"), os.path.join(run_dir, "states"))
-    job = runner.Job(series="A", sample=1, protocol="A", n=N_BEADS, seed=5, pmax=CYCLE["Pmax"],
-                     extra=dict(ASSEMBLE, imax_down=1e-3))
+    job = jobs.Job(series="A", sample=1, protocol="A", n=N_BEADS, seed=5, pmax=CYCLE["Pmax"],
+                   extra=dict(ASSEMBLE, imax_down=1e-3))
     failures = runner.run_jobs([job], run_dir, 1, progress.Progress(quiet_thermo=True))
     assert failures == {}
     rows = readers.read_summary(run_dir)
@@ -405,6 +405,6 @@ def test_the_runner_gives_each_deck_its_own_variables(assembled, tmp_path):
     record = runrecord.load(run_dir)
     assert record["jobs"]["A-1"]["n"] == N_BEADS and record["jobs"]["A-1"]["cycle"]["variables"]["imax_down"] == "0.001"
     assert "imax" in record["jobs"]["A-1"]["assemble"] and "imax" not in record["jobs"]["A-1"]["cycle"]["variables"]
-    again = runner.run_jobs([runner.Job(series="A", sample=1, protocol="A", n=2 * N_BEADS, seed=5, pmax=CYCLE["Pmax"],
-                                        extra=dict(ASSEMBLE, imax_down=1e-3))], run_dir, 1, progress.Progress())
+    again = runner.run_jobs([jobs.Job(series="A", sample=1, protocol="A", n=2 * N_BEADS, seed=5, pmax=CYCLE["Pmax"],
+                                      extra=dict(ASSEMBLE, imax_down=1e-3))], run_dir, 1, progress.Progress())
     assert "A-1: n was 100, now 200" in again["A-1"]

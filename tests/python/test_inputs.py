@@ -6,10 +6,10 @@ import sys
 
 import pytest
 
-from analysis import AnalysisError
-from analysis.cli import main
-from analysis.readers import read_dump, read_summary
-from conftest import ROOT
+from isopack_analysis import AnalysisError
+from isopack_analysis.cli import main
+from isopack_analysis.readers import read_dump, read_summary
+from conftest import PYTHON_DIR, ROOT
 
 DUMP = """ITEM: TIMESTEP
 {step}
@@ -70,8 +70,8 @@ def test_summary_missing_column_is_named(tmp_path):
 
 
 def test_empty_directory_exits_2_with_one_line(tmp_path):
-    result = subprocess.run([sys.executable, "-m", "analysis", str(tmp_path)], cwd=ROOT, capture_output=True,
-                            text=True, env={**os.environ, "PYTHONPATH": ROOT})
+    result = subprocess.run([sys.executable, "-m", "isopack_analysis", str(tmp_path)], cwd=ROOT, capture_output=True,
+                            text=True, env={**os.environ, "PYTHONPATH": PYTHON_DIR})
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and "summary.tsv: file missing" in lines[0]

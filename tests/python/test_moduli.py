@@ -1,4 +1,4 @@
-"""Stiffness-matrix moduli (analysis/moduli.py, doc/moduli.md): Hertz crystals against their affine moduli
+"""Stiffness-matrix moduli (isopack_analysis/moduli.py, doc/moduli.md): Hertz crystals against their affine moduli
 derived here, the contact displacements against doc/model.md section 2, the reduced sparse solution against a
 dense pseudo-inverse on every degree of freedom (disordered packings with rattlers, a collinear two-contact
 grain, a one-contact grain, frictionless contacts), invariance under a rigid rotation and under replication."""
@@ -9,9 +9,9 @@ import shutil
 import numpy as np
 import pytest
 
-from analysis import moduli
-from analysis.readers import read_summary
-from analysis.state import Contacts, Grains, Material, load_state, replicate
+from isopack_analysis import moduli
+from isopack_analysis.readers import read_summary
+from isopack_analysis.state import Contacts, Grains, Material, load_state, replicate
 from conftest import fcc_positions
 
 GLASS = Material(70e9, 0.3)
@@ -101,7 +101,7 @@ def test_fcc_crystal_has_its_affine_moduli():
 
 
 def test_the_crystals_are_at_the_imposed_pressure():
-    from analysis.metrics import virial_pressure
+    from isopack_analysis.metrics import virial_pressure
     for pressure, contacts_per_grain, volume_factor, lattice in (
             (1e5, 3, 1.0, lambda d: (np.array(np.meshgrid(*[np.arange(3)] * 3)).reshape(3, -1).T * d, np.full(3, 3 * d))),
             (1e6, 6, 1.0 / np.sqrt(2.0), lambda d: fcc_positions(3, d))):
@@ -270,7 +270,7 @@ def test_a_replicated_state_has_the_same_moduli(fixture_run):
     grains, contacts = fixture_state(fixture_run, "A-1-02-up")
     big_grains, big_contacts = replicate(grains, contacts)
     assert big_grains.count == 8 * grains.count and big_contacts.count == 8 * contacts.count
-    from analysis.metrics import overlap_mismatch
+    from isopack_analysis.metrics import overlap_mismatch
     assert overlap_mismatch(big_grains, big_contacts) < 1e-12
     small, big = computed(grains, contacts), computed(big_grains, big_contacts)
     assert_same_stiffness(big.relaxed, small.relaxed, rel=1e-8)
@@ -294,7 +294,7 @@ def deck_run(tmp_path, fixture_run):
 
 
 def test_the_analysis_writes_the_moduli_into_the_summary_of_a_deck_run(tmp_path, fixture_run):
-    from analysis.cli import main
+    from isopack_analysis.cli import main
     run = deck_run(tmp_path, fixture_run)
     before = (tmp_path / "run" / "summary.tsv").read_text()
     assert main([run, "--out", str(tmp_path / "out"), "--only", "fig14_moduli_pressure"]) == 0

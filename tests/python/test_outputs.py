@@ -4,7 +4,7 @@ import os
 
 import pytest
 
-from analysis.figures import FIGURES
+from isopack_analysis.figures import FIGURES
 
 
 @pytest.mark.parametrize("stem", sorted(FIGURES))
@@ -47,6 +47,6 @@ def test_table_one_has_the_run_next_to_the_paper(analysed_fixture, fixture_run):
 
 
 def test_only_option_makes_just_the_named_figure(tmp_path, fixture_run):
-    from analysis.cli import main
+    from isopack_analysis.cli import main
     assert main([fixture_run, "--out", str(tmp_path), "--only", "fig06_dphi_irr"]) == 0
     assert sorted(os.listdir(tmp_path / "figures")) == ["fig06_dphi_irr.pdf", "fig06_dphi_irr.png"]

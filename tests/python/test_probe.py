@@ -6,8 +6,8 @@ import os
 
 import pytest
 
-from analysis import paths, probe
-from analysis.state import Material
+from isopack_analysis import paths, probe
+from isopack_analysis.state import Material
 from test_decks import LMP, deck
 
 pytestmark = pytest.mark.skipif(not LMP, reason="ISOPACK_LMP is not set: run through ./isopack test, or "

@@ -2,11 +2,11 @@
 import numpy as np
 import pytest
 
-from analysis.metrics import rattler_mask, state_metrics
-from analysis.rattlers import push_one, push_rattlers
-from analysis.readers import read_summary
-from analysis.state import Grains, Material, load_state, wrap
-from analysis.structure import pair_gaps
+from isopack_analysis.metrics import rattler_mask, state_metrics
+from isopack_analysis.rattlers import push_one, push_rattlers
+from isopack_analysis.readers import read_summary
+from isopack_analysis.state import Grains, Material, load_state, wrap
+from isopack_analysis.structure import pair_gaps
 from conftest import fcc_positions
 
 SPACING = 1e-3

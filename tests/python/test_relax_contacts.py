@@ -8,7 +8,7 @@ frictional equilibrium. The time step is not a dynamics: with dtfrac 0.15 instea
 of the steps) the forces are paper's within 1e-4 of the mean force (measured 3e-5)."""
 import pytest
 
-from analysis import compare
+from isopack_analysis import compare
 from test_decks import LMP, deck
 from test_probe import START
 

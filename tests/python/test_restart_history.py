@@ -12,7 +12,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from analysis import launch
+from isopack_analysis import launch
 
 LMP = os.environ.get("ISOPACK_LMP")
 pytestmark = pytest.mark.skipif(not LMP, reason="ISOPACK_LMP is not set: run through ./isopack test, or "

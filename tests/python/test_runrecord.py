@@ -1,4 +1,4 @@
-"""A run directory records what it is (analysis/runrecord.py, RUN/run.json) and refuses to be
+"""A run directory records what it is (analysis/isopack_analysis/runrecord.py, RUN/run.json) and refuses to be
 continued with anything else; the drivers check their arguments and deck variables before anything
 is written (doc/study.md, "Variables" and "Resuming"). No LAMMPS here: a refused command must not
 reach it."""
@@ -7,7 +7,7 @@ import os
 
 import pytest
 
-from analysis import demo, drivers, progress, runner, runrecord, study, summary, sweep
+from isopack_analysis import demo, drivers, progress, runner, runrecord, study, summary, sweep
 
 
 @pytest.fixture(autouse=True)
@@ -106,7 +106,7 @@ def test_changed_decks_or_sources_are_refused_unless_allowed(tmp_path, monkeypat
 
 
 def test_a_sweep_variant_directory_is_run_again_with_its_variables(tmp_path):
-    """analysis.sweep runs each variant in its own directory, always with the same Job.extra."""
+    """isopack_analysis.sweep runs each variant in its own directory, always with the same Job.extra."""
     dense = tmp_path / "dense"
     variant = {"c_dilation": "0.002", "c_agitation": "0.1"}
     run_dir = str(tmp_path / sweep.variant_label(variant))

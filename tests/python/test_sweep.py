@@ -1,10 +1,10 @@
-"""analysis.sweep: variants parse and name their folders, and the table reads the committed sweeps."""
+"""isopack_analysis.sweep: variants parse and name their folders, and the table reads the committed sweeps."""
 import argparse
 import os
 
 import pytest
 
-from analysis import sweep
+from isopack_analysis import sweep
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SWEEPS = os.path.join(ROOT, "validation", "sweeps")

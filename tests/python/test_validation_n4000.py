@@ -5,8 +5,8 @@ import os
 import numpy as np
 import pytest
 
-from analysis import cli, readers
-from analysis.dataset import jobs_table
+from isopack_analysis import cli, readers
+from isopack_analysis.dataset import jobs_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DATASET = os.path.join(ROOT, "validation", "n4000")
@@ -36,7 +36,7 @@ def test_every_job_is_in_the_jobs_table_and_the_readme():
         readme = handle.read()
     missing = [job for job in jobs if f"| {job} |" not in readme]
     assert not missing, f"validation/n4000/README.md does not list the jobs {missing}"
-    assert jobs_table(DATASET) in readme, "README's jobs table is stale: python3 -m analysis.dataset jobs validation/n4000"
+    assert jobs_table(DATASET) in readme, "README's jobs table is stale: python3 -m isopack_analysis.dataset jobs validation/n4000"
 
 
 def test_the_dataset_alone_renders_table_one_and_the_cycle_landmarks(tmp_path):

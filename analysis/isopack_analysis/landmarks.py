@@ -1,9 +1,12 @@
 """The cycle landmarks the drivers print at the end of a run and the report repeats: a run's summary
 rows (as compute packing wrote them, not recomputed) next to paper II's Table I and section III B."""
+import math
+
 import numpy as np
 
 from .cycles import format_samples
 from .reference import CYCLE, TABLE_COLUMNS, TABLE_I
+from .summary import STEM
 
 DIGITS = {"phi": 4, "zstar": 3, "x0": 3, "Z2": 2, "M1": 3, "M2": 3}
 WIDTHS = (22, 20, 20, 14, 14, 14)    # of the columns TABLE_COLUMNS
@@ -43,21 +46,39 @@ def _assembled_line(name, assembled, left_out=0):
     return line + (f" (+{left_out} not equilibrated, left out)" if left_out else "")
 
 
+def complete_cycles(rows):
+    """{(series, sample): (assembled row, last row)} of the samples whose cycle is complete: their last
+    state (by index) is a `down` state back at the pressure of the assembled state. The one definition
+    of "after the cycle" (z* after it, the change of Phi over it) for these lines, compare.py and the
+    jobs table of a dataset (rows as read_summary or dataset.read_table gives them)."""
+    by_sample = {}
+    for row in rows:
+        by_sample.setdefault((row["series"], row["sample"]), []).append(row)
+    complete = {}
+    for key, states in by_sample.items():
+        states = sorted(states, key=lambda row: int(STEM.match(row["state"])["index"]))
+        start = [row for row in states if row["leg"] == "assemble"]
+        last = states[-1]
+        if start and last["leg"] == "down" and math.isclose(float(last["P"]), float(start[0]["P"]), rel_tol=1e-6):
+            complete[key] = (start[0], last)
+    return complete
+
+
 def _cycle_lines(name, rows):
     samples = sorted({int(row["sample"]) for row in rows})
     top, after, dphi, x0_top = [], [], [], []
     top_pressure = max((row["P"] for row in rows), default=None)
+    ends = {int(sample): pair for (_, sample), pair in complete_cycles(rows).items()}
     for sample in samples:
         mine = [row for row in rows if int(row["sample"]) == sample]
-        start = [row for row in mine if row["leg"] == "assemble"]
-        end = [row for row in mine if row["leg"] == "down"]
         peak = [row for row in mine if row["leg"] == "up" and row["P"] == top_pressure]
         if peak:
             top.append(peak[0]["zstar"])
             x0_top.append(peak[0]["x0"])
-        if start and end and end[-1]["P"] == start[0]["P"]:
-            after.append(end[-1]["zstar"])
-            dphi.append(end[-1]["phi"] - start[0]["phi"])
+        if sample in ends:
+            start, end = ends[sample]
+            after.append(end["zstar"])
+            dphi.append(end["phi"] - start["phi"])
     if not (top or after):
         return []
     at_max = top_pressure >= CYCLE["max_pressure"]    # the paper's numbers at the top are at 100 MPa

@@ -17,15 +17,21 @@ STATE_COLUMNS = ["P", "P_virial", "kappa", "phi", "z", "zstar", "x0", "Z2", "Z53
     + list(STIFFNESS_COMPONENTS)
 
 
+def initial_states(analysis):
+    """(series, its initial states of Table I) for each series that has any: each sample's first loading
+    state, if it reached equilibrium (a state not equilibrated within the step limit is no state of
+    Table I; checks() lists it)."""
+    for series in analysis.series_names():
+        initial = [sample["up"][0] for sample in analysis.samples_of(series)
+                   if sample["up"] and sample["up"][0].row.get("equilibrated", 1.0) == 1.0]
+        if initial:
+            yield series, initial
+
+
 def table_one(analysis):
     """Rows (series, source, samples, P, {column: (mean, std)}): the run's initial states, then the paper's."""
     rows = []
-    for series in analysis.series_names():
-        # a state not equilibrated within the step limit is no state of Table I (checks() lists it)
-        initial = [sample["up"][0] for sample in analysis.samples_of(series)
-                   if sample["up"] and sample["up"][0].row.get("equilibrated", 1.0) == 1.0]
-        if not initial:
-            continue
+    for series, initial in initial_states(analysis):
         values = {c: sample_average([s.metrics[c] for s in initial]) for c in TABLE_COLUMNS}
         pressure = float(np.mean([s.row["P"] for s in initial]))
         rows.append((series, "this run", len(initial), pressure, values))
@@ -90,7 +96,7 @@ def write_moduli_summary(analysis):
     """Adds (or replaces) the columns B, G, BV, GV in the summary.tsv of every analysed run directory made
     by the decks, one whose summary.tsv the drivers rebuild from its states/*.row files (doc/moduli.md):
     there the row files are the record, summary.tsv a table made from them. A reference dataset or a
-    hand-made run (no row files) is not written; `analysis.dataset export` puts the columns into a
+    hand-made run (no row files) is not written; `isopack_analysis.dataset export` puts the columns into a
     dataset's summary.tsv. Returns the paths written."""
     written = []
     for run_dir in dict.fromkeys(state.run_dir for state in analysis.states):
@@ -161,12 +167,7 @@ def energy_rows(analysis):
 def moduli_rows(analysis):
     """Per series: its initial states' B, G, BV, GV (mean, std over samples) and the ratios B/BV, G/GV."""
     rows = []
-    for series in analysis.series_names():
-        # a state not equilibrated within the step limit is no state of Table I (checks() lists it)
-        initial = [sample["up"][0] for sample in analysis.samples_of(series)
-                   if sample["up"] and sample["up"][0].row.get("equilibrated", 1.0) == 1.0]
-        if not initial:
-            continue
+    for series, initial in initial_states(analysis):
         values = {name: sample_average([s.value(name) for s in initial]) for name in MODULI_COLUMNS}
         values["B/BV"] = sample_average([s.value("B") / s.value("BV") for s in initial])
         values["G/GV"] = sample_average([s.value("G") / s.value("GV") for s in initial])

@@ -64,8 +64,8 @@ def write_report(analysis, out_dir, figure_paths, table_paths, checks, energy_ro
     lines += ["", "Files: " + ", ".join(f"[{os.path.basename(p)}]({os.path.relpath(p, out_dir)})"
                                         for p in table_paths), ""]
     lines += ["## Cycle landmarks (summary.tsv)", "",
-              "As the drivers print them (analysis/landmarks.py), from the summary rows that compute packing wrote, "
-              "not recomputed:", "", "```"] + landmark_lines(analysis) + ["```", ""]
+              "As the drivers print them (isopack_analysis/landmarks.py), from the summary rows that compute packing "
+              "wrote, not recomputed:", "", "```"] + landmark_lines(analysis) + ["```", ""]
     lines += ["## Energy balance of the cycle (eq. 14)", "",
               "Δw̃_ext = (π/6)∫ΔΦ_irr dP/(ẼΦ²) must cover the change of elastic energy Δw̃_el and of the "
               "potential energy of the imposed pressure Δw̃_pot = (π/6)(P0/Ẽ)(1/Φ_end − 1/Φ_start); the rest "

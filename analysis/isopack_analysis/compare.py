@@ -1,7 +1,7 @@
 """Does a relaxation scheme change the states? (issue 13, item 6; doc/validation.md, "Relaxation schemes").
 
-    python3 -m analysis.compare REF RUN [RUN ...] [--scale RUN ...] [--series A D ...] [--states]
-    python3 -m analysis.compare REF RUN [RUN ...] --contacts STATE
+    python3 -m isopack_analysis.compare REF RUN [RUN ...] [--scale RUN ...] [--series A D ...] [--states]
+    python3 -m isopack_analysis.compare REF RUN [RUN ...] --contacts STATE
 
 REF and every RUN are run directories of the same study (same beads, seeds, series) made with
 different deck variables, e.g. `./isopack study ... --var relax fire`. State by state (series, index
@@ -27,6 +27,7 @@ import sys
 import numpy as np
 
 from .cycles import sample_average
+from .landmarks import complete_cycles
 from .readers import read_dump, read_summary, state_paths
 from .summary import STEM
 
@@ -43,21 +44,6 @@ def state_key(name):
     return match["series"], f"{match['index']}-{match['leg']}"
 
 
-def cycle_change(rows):
-    """ΔΦ over the cycle per (series, sample): last state minus the assembled one (complete cycles only:
-    the last state's pressure equals the first's)."""
-    by_job = {}
-    for row in rows:
-        by_job.setdefault((row["series"], row["sample"]), []).append(row)
-    change = {}
-    for job, states in by_job.items():
-        states.sort(key=lambda r: state_key(r["state"])[1])
-        first, last = states[0], states[-1]
-        if len(states) > 2 and last["leg"] == "down" and math.isclose(first["P"], last["P"], rel_tol=1e-6):
-            change[job] = last["phi"] - first["phi"]
-    return change
-
-
 def values_by_state(run_dir, series=None):
     """{(series, state): {quantity: {sample: value}}}, with 'dphi' under (series, 'cycle') and the
     steps of every state."""
@@ -70,9 +56,9 @@ def values_by_state(run_dir, series=None):
         entry = table.setdefault(key, {})
         for quantity in QUANTITIES + ("steps",):
             entry.setdefault(quantity, {})[row["sample"]] = row[quantity]
-    for (name, sample), value in cycle_change(rows).items():
+    for (name, sample), (start, end) in complete_cycles(rows).items():    # ΔΦ over the cycle
         if not series or name in series:
-            table.setdefault((name, "cycle"), {}).setdefault("dphi", {})[sample] = value
+            table.setdefault((name, "cycle"), {}).setdefault("dphi", {})[sample] = end["phi"] - start["phi"]
     return table
 
 
@@ -206,7 +192,7 @@ def contact_lines(reference_dir, run_dirs, state, tol_force=1e-4):
 
 
 def parse(argv):
-    parser = argparse.ArgumentParser(prog="python3 -m analysis.compare", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python3 -m isopack_analysis.compare", description=__doc__.split("\n\n")[0])
     parser.add_argument("reference", help="run directory of the reference (relax paper)")
     parser.add_argument("runs", nargs="+", help="run directories to judge against it")
     parser.add_argument("--scale", nargs="*", default=[], help="runs of the reference's dynamics changed "

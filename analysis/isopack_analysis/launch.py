@@ -9,7 +9,7 @@ import subprocess
 import threading
 import time
 
-from .paths import deck_dir
+from .paths import CHECKOUT, deck_dir
 
 
 class RunError(RuntimeError):
@@ -24,7 +24,7 @@ def lmp_executable():
 
 
 # tools/mpi-prefix holds the mpirun flags for every caller, bash and Python; it travels with this package
-MPI_PREFIX = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "tools", "mpi-prefix")
+MPI_PREFIX = os.path.join(CHECKOUT, "tools", "mpi-prefix")
 
 
 def mpi_prefix(ranks):

@@ -110,16 +110,26 @@ def fig02_zstar_x0(analysis, out_dir):
                          "Fig. 2: backbone coordination number (a) and rattler fraction (b)")
 
 
-def fig03_cycles_A(analysis, out_dir):
-    fig, ax = plt.subplots(figsize=(6.4, 4.0))
-    chosen = [s for s in analysis.series_names() if s.startswith("A")] or analysis.series_names()
-    for series in chosen:
-        plot_cycle(ax, analysis, series, "zstar")
-    pressure_axis(ax, analysis)
-    ax.set_ylabel(r"$z^*$")
-    ax.set_title("Fig. 3: z* in cycles of A, A0 and shorter A cycles", fontsize=9)
+def _one_panel(analysis, out_dir, stem, title, ylabel, draw, pressure=True, height=4.0):
+    """A figure of one panel: draw(ax) plots, then the pressure axes (unless pressure is False), the
+    y label, the title and the legend."""
+    fig, ax = plt.subplots(figsize=(6.4, height))
+    draw(ax)
+    if pressure:
+        pressure_axis(ax, analysis)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=9)
     ax.legend(fontsize=7)
-    return save(fig, out_dir, "fig03_cycles_A")
+    return save(fig, out_dir, stem)
+
+
+def fig03_cycles_A(analysis, out_dir):
+    def draw(ax):
+        chosen = [s for s in analysis.series_names() if s.startswith("A")] or analysis.series_names()
+        for series in chosen:
+            plot_cycle(ax, analysis, series, "zstar")
+    return _one_panel(analysis, out_dir, "fig03_cycles_A", "Fig. 3: z* in cycles of A, A0 and shorter A cycles",
+                      r"$z^*$", draw)
 
 
 def fig04_Z2_M1_M2(analysis, out_dir):
@@ -149,18 +159,15 @@ def fig05_force_distribution(analysis, out_dir):
 
 
 def fig06_dphi_irr(analysis, out_dir):
-    fig, ax = plt.subplots(figsize=(6.4, 4.0))
-    for series in analysis.series_names():
-        p, mean, std = curves.compaction_curve(analysis, series)
-        if len(p):
-            colour, marker = style(analysis, series)
-            ax.errorbar(p, mean, yerr=std, color=colour, marker=marker, capsize=2, label=series)
-    ax.axhline(0.0, color="grey", linewidth=0.5)
-    pressure_axis(ax, analysis)
-    ax.set_ylabel(r"$\Delta\Phi_{irr}$ = $\Phi$(down) $-$ $\Phi$(up)")
-    ax.set_title("Fig. 6: irreversible change of solid fraction", fontsize=9)
-    ax.legend(fontsize=7)
-    return save(fig, out_dir, "fig06_dphi_irr")
+    def draw(ax):
+        for series in analysis.series_names():
+            p, mean, std = curves.compaction_curve(analysis, series)
+            if len(p):
+                colour, marker = style(analysis, series)
+                ax.errorbar(p, mean, yerr=std, color=colour, marker=marker, capsize=2, label=series)
+        ax.axhline(0.0, color="grey", linewidth=0.5)
+    return _one_panel(analysis, out_dir, "fig06_dphi_irr", "Fig. 6: irreversible change of solid fraction",
+                      r"$\Delta\Phi_{irr}$ = $\Phi$(down) $-$ $\Phi$(up)", draw)
 
 
 def fig07_pair_correlation(analysis, out_dir):
@@ -219,15 +226,10 @@ def fig09_z_two(analysis, out_dir):
 
 def prediction_figure(analysis, out_dir, stem, title, ylabel, draw_series, pressure=True):
     """Figs. 10-13: per series, measured points and a dotted/dashed prediction (draw_series does both)."""
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    for series in analysis.series_names():
-        draw_series(ax, series, *style(analysis, series))
-    if pressure:
-        pressure_axis(ax, analysis)
-    ax.set_ylabel(ylabel)
-    ax.set_title(title, fontsize=9)
-    ax.legend(fontsize=7)
-    return save(fig, out_dir, stem)
+    def draw(ax):
+        for series in analysis.series_names():
+            draw_series(ax, series, *style(analysis, series))
+    return _one_panel(analysis, out_dir, stem, title, ylabel, draw, pressure, height=4.2)
 
 
 def measured(ax, x, mean, std, colour, marker, label, **style_options):

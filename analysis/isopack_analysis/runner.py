@@ -4,52 +4,19 @@ A job is one sample of one series: the assembling deck (skipped by the deck itse
 assembled state is complete) and then the cycle deck (which continues after its last complete
 state). A state is complete when its `states/<stem>.row` file exists; that file is written last,
 after the restart, grain and contact files (lammps-inputs/record.lmp). summary.tsv is rebuilt from
-the row files (analysis/summary.py), so a run killed at any moment loses only the state in progress,
-and never holds a row twice (doc/study.md). One deck is launched by analysis/launch.py.
+the row files (analysis/isopack_analysis/summary.py), so a run killed at any moment loses only the state in progress,
+and never holds a row twice (doc/study.md). One deck is launched by analysis/isopack_analysis/launch.py.
 """
 import math
 import os
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
 
 from . import deckvars, runrecord
+from .jobs import job_decks
 from .launch import RunError, run_deck, snapshot_decks
-from .reference import TABLE_I
 from .summary import rebuild_summary
-
-
-@dataclass
-class Job:
-    """One sample of one series. `source` names the series whose assembled state it cycles (A0 and
-    the short A cycles start from A's), or None when it assembles its own."""
-    series: str
-    sample: int
-    protocol: str
-    n: int
-    seed: int
-    pmax: float = 1e8
-    mu: float = 0.3
-    source: str = None
-    extra: dict = field(default_factory=dict)    # more deck variables (both decks)
-    cycle: bool = True
-
-    @property
-    def name(self):
-        return f"{self.series}-{self.sample}"
-
-    @property
-    def pressure(self):
-        return float(self.extra.get("P0", TABLE_I[self.protocol]["P"]))    # Table I's pressure
-
-    def assembled_stem(self, series=None):
-        return f"{series or self.series}-{self.sample}-00-assemble"
-
-
-def protocol_seed(protocol, sample):
-    """Independent gas for every protocol and sample (A0 and the short cycles share A's)."""
-    return 1000 * sample + "ABCD".index(protocol) + 1
 
 
 def run_job(job, run_dir, progress, ranks=1, common=None, decks=None):
@@ -121,14 +88,14 @@ def job_problems(jobs, common=None):
 
     # a common variable goes to every deck of every job that knows it (an assembly's imax is not
     # given to A0's cycle): it must be known to one of them; a job's own, to one of its decks
-    add_variables(common or {}, sorted({deck for job in jobs for deck in runrecord.job_decks(job)}))
+    add_variables(common or {}, sorted({deck for job in jobs for deck in job_decks(job)}))
     for job in jobs:
         if job.n < 2:
             add(f"n = {job.n}: a packing needs at least 2 beads (--n)")
         if job.cycle and not (math.isfinite(job.pmax) and job.pmax >= job.pressure):
             add(f"{job.series}: the top of the cycle {job.pmax:g} Pa must be at least the pressure of its start "
                 f"state, {job.pressure:g} Pa (--pmax)")
-        add_variables(job.extra, runrecord.job_decks(job))
+        add_variables(job.extra, job_decks(job))
     return problems
 
 
@@ -172,9 +139,3 @@ def run_jobs(jobs, run_dir, workers, progress, ranks=1, common=None, command=Non
     rebuild_summary(run_dir)
     return failures
 
-
-def cycle_pressures(p0, pmax):
-    """The imposed pressures of a cycle, as cycle.lmp computes them."""
-    up = round(2.0 * math.log10(pmax / p0))
-    levels = [p0 * 10.0 ** (0.5 * k) for k in range(up + 1)]
-    return levels + levels[-2::-1]

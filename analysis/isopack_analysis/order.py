@@ -6,7 +6,7 @@ Why: paper I finds that a frictionless random packing can only be densified beyo
 state by producing crystalline order; a densification under load (series A0) is either such ordering
 or a random rearrangement, and these numbers tell which (doc/validation.md, "A0").
 
-    python3 -m analysis.order RUN_DIR_OR_DATASET [STATE...]
+    python3 -m isopack_analysis.order RUN_DIR_OR_DATASET [STATE...]
 """
 import argparse
 import sys
@@ -87,7 +87,7 @@ def order_parameters(grains):
 def main(argv=None):
     from .readers import read_summary
     from .state import load_state
-    parser = argparse.ArgumentParser(prog="python3 -m analysis.order", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python3 -m isopack_analysis.order", description=__doc__.split("\n\n")[0])
     parser.add_argument("run_dir")
     parser.add_argument("states", nargs="*", help="state names (default: all of summary.tsv)")
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
@@ -101,7 +101,7 @@ def main(argv=None):
             print(f"{state}\t{phi:.5f}\t{values['q4']:.4f}\t{values['q6']:.4f}\t{values['Q6']:.4f}\t"
                   f"{values['crystal_fraction']:.4f}\t{values['crystal_bonds']:.3f}\t{values['largest_crystal']}")
     except AnalysisError as error:
-        sys.exit(f"analysis.order: {error}")
+        sys.exit(f"isopack_analysis.order: {error}")
 
 
 if __name__ == "__main__":

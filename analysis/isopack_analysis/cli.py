@@ -1,5 +1,5 @@
-"""Command line: python3 -m analysis RUN_DIR... [--out DIR] [--only FIGURE...]; a RUN_DIR may be a reference
-dataset (analysis/dataset.py)."""
+"""Command line: python3 -m isopack_analysis RUN_DIR... [--out DIR] [--only FIGURE...]; a RUN_DIR may be a reference
+dataset (analysis/isopack_analysis/dataset.py)."""
 import argparse
 import os
 import sys
@@ -12,7 +12,7 @@ from .tables import checks, energy_rows, write_states, write_table_one
 
 
 def parse(argv):
-    parser = argparse.ArgumentParser(prog="analysis", description="Tables, figures and report.md for IsoPack "
+    parser = argparse.ArgumentParser(prog="isopack_analysis", description="Tables, figures and report.md for IsoPack "
                                      "runs or reference datasets (doc/analysis.md). Without --out each run is "
                                      "analysed on its own into RUN_DIR/analysis; with --out the runs are pooled.")
     parser.add_argument("runs", nargs="+", metavar="RUN_DIR")

@@ -23,6 +23,7 @@ import subprocess
 import time
 
 from . import deckvars
+from .jobs import cycle_pressures
 from .paths import deck_dir, git_commit, root_dir
 from .summary import SUMMARY_COLUMNS, read_rows
 
@@ -46,12 +47,6 @@ def load(run_dir):
 
 
 # ---------------------------------------------------------------- what a job is
-
-def job_decks(job):
-    """The decks a job runs: assemble.lmp unless it starts from another series' state, cycle.lmp
-    unless it only assembles."""
-    return ([] if job.source else ["assemble.lmp"]) + (["cycle.lmp"] if job.cycle else [])
-
 
 def job_variables(job, common):
     """The deck variables given to the job (the driver's common ones and the job's own), as text."""
@@ -156,7 +151,6 @@ def _code_differences(record):
 def _legacy_record(run_dir, jobs, common, table):
     """(problems, recorded jobs) for a directory with states and no record: what its states show
     (beads, cycle friction and pressures, material) must be what the jobs ask."""
-    from . import runner    # runner imports this module: here, not at the top
     rows = {}
     for fields in read_rows(run_dir):
         row = dict(zip(SUMMARY_COLUMNS, fields))
@@ -183,7 +177,7 @@ def _legacy_record(run_dir, jobs, common, table):
             if any(not math.isclose(float(row["mu"]), job.mu, abs_tol=1e-12) for row in cycled):
                 problems.append(f"{job.name}: its cycle has mu = {cycled[0]['mu']}, now {job.mu:g}")
             top = max(float(row["P"]) for row in cycled)
-            levels = runner.cycle_pressures(job.pressure, job.pmax)
+            levels = cycle_pressures(job.pressure, job.pmax)
             if not any(math.isclose(top, level, rel_tol=1e-6) for level in levels) or \
                     (any(row["leg"] == "down" for row in cycled) and not math.isclose(top, max(levels), rel_tol=1e-6)):
                 problems.append(f"{job.name}: its cycle went up to {top:.6g} Pa, now pmax = {job.pmax:.6g} Pa")
@@ -299,5 +293,5 @@ def refusal(run_dir, problems, driver="the driver"):
     lines.append(f"To start afresh, give {driver} another output directory (--out), or remove {run_dir}.")
     if any(line.startswith("the decks or the plugin's sources changed") for line in problems):
         lines.append("To continue it with the new code, knowing that its states were made by the old: run again with "
-                     "--allow-changed-code (ISOPACK_ALLOW_CHANGED_CODE=1 for analysis.sweep).")
+                     "--allow-changed-code (ISOPACK_ALLOW_CHANGED_CODE=1 for isopack_analysis.sweep).")
     return "\n".join(lines)

@@ -11,6 +11,7 @@ import os
 import sys
 
 from . import drivers, runner
+from .jobs import Job, protocol_seed
 from .paths import root_dir
 from .progress import Progress
 
@@ -32,8 +33,8 @@ def demo_jobs(series, n, pmax):
     jobs = []
     for name in series:
         protocol = "A" if name == "A0" else name
-        jobs.append(runner.Job(series=name, sample=1, protocol=protocol, n=n, seed=runner.protocol_seed(protocol, 1),
-                               pmax=pmax, mu=0.0 if name == "A0" else 0.3, source="A" if name == "A0" else None))
+        jobs.append(Job(series=name, sample=1, protocol=protocol, n=n, seed=protocol_seed(protocol, 1),
+                        pmax=pmax, mu=0.0 if name == "A0" else 0.3, source="A" if name == "A0" else None))
     return jobs
 
 

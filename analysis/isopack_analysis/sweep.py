@@ -1,4 +1,4 @@
-"""python -m analysis.sweep: a documented sweep of an assembling protocol (doc/validation.md).
+"""python -m isopack_analysis.sweep: a documented sweep of an assembling protocol (doc/validation.md).
 
 Each variant is a set of deck variables (NAME=VALUE[,NAME=VALUE...]; `default` for none). For every
 variant the protocol's initial state is assembled for `--samples` samples of `--n` beads (the
@@ -6,9 +6,9 @@ study's seeds, so variant and study samples share their gas) into OUT/<variant>/
 study; then one Markdown table row per variant gives mean ± sd over samples of Phi, z*, x0, Z(2),
 M1, M2, the steps and whether every sample reached equilibrium, with Table I's row under it.
 
-    python -m analysis.sweep --series D --n 1000 --samples 3 --out results/sweep-D \\
+    python -m isopack_analysis.sweep --series D --n 1000 --samples 3 --out results/sweep-D \\
         --variant imax=1e-3 --variant imax=3e-4 --variant imax=1e-4
-    python -m analysis.sweep --series C --n 4000 --samples 1 --dense results/n4000 --out results/sweep-C \\
+    python -m isopack_analysis.sweep --series C --n 4000 --samples 1 --dense results/n4000 --out results/sweep-C \\
         --variant c_dilation=0.002,c_agitation=0.1
 
 C starts from the frictionless state A of the same sample: `--dense RUN_DIR` names the run whose
@@ -20,6 +20,7 @@ import sys
 
 from . import runner
 from .cycles import format_average, format_samples
+from .jobs import Job, protocol_seed
 from .progress import Progress
 from .readers import read_summary
 from .reference import TABLE_COLUMNS, TABLE_I
@@ -46,7 +47,7 @@ def variant_label(variables):
 
 
 def parse(argv):
-    parser = argparse.ArgumentParser(prog="python -m analysis.sweep", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m isopack_analysis.sweep", description=__doc__.split("\n\n")[0])
     parser.add_argument("--series", required=True, choices=["A", "B", "C", "D"], help="protocol swept")
     parser.add_argument("--n", type=int, default=1000, help="beads per sample")
     parser.add_argument("--samples", type=int, default=3, help="samples per variant")
@@ -73,8 +74,8 @@ def variant_jobs(series, n, samples, variables, dense_dir=None):
         extra = dict(variables)
         if dense_dir:
             extra["dense"] = os.path.abspath(os.path.join(dense_dir, "states", f"A-{sample}-00-assemble.restart"))
-        jobs.append(runner.Job(series=series, sample=sample, protocol=series, n=n,
-                               seed=runner.protocol_seed(series, sample), extra=extra, cycle=False))
+        jobs.append(Job(series=series, sample=sample, protocol=series, n=n,
+                        seed=protocol_seed(series, sample), extra=extra, cycle=False))
     return jobs
 
 

@@ -8,7 +8,7 @@ import sys
 
 from . import runrecord
 from .landmarks import comparison_with_paper
-from .paths import root_dir
+from .paths import python_env, root_dir
 from .readers import read_summary
 from .runner import job_problems
 
@@ -55,8 +55,8 @@ def refused(label, run_dir, jobs, common=None, allow_changed_code=False, driver=
 
 
 def run_analysis(label, run_dir):
-    """The analysis package's command line on the run (analysis/cli.py), in a process of its own."""
-    result = subprocess.run([sys.executable, "-m", "analysis", run_dir], cwd=root_dir())
+    """The analysis package's command line on the run (analysis/isopack_analysis/cli.py), in a process of its own."""
+    result = subprocess.run([sys.executable, "-m", "isopack_analysis", run_dir], cwd=root_dir(), env=python_env())
     if result.returncode != 0:
         print(f"{label}: the analysis stopped with status {result.returncode} (the summary is complete)")
 

@@ -1,10 +1,10 @@
 """Reference datasets: runs kept in a compact, committable form (doc/analysis.md, "Reference datasets").
 
-    /usr/bin/python3 -m analysis.dataset export RUN_DIR... DEST [--series NAME...] [--seed N]
+    /usr/bin/python3 -m isopack_analysis.dataset export RUN_DIR... DEST [--series NAME...] [--seed N]
 
 DEST receives the runs' summary.tsv rows (merged with the rows already there, a row of the same state
 replaced), one states/<stem>.npz per state (what the analysis computed from the dumps:
-analyse.write_compact) and jobs.tsv (one row per series-sample). `python3 -m analysis DEST` then
+analyse.write_compact) and jobs.tsv (one row per series-sample). `python3 -m isopack_analysis DEST` then
 analyses DEST as it would the runs. Jobs finished at different times or on other machines are added
 one export at a time.
 """
@@ -20,12 +20,13 @@ import time
 from . import AnalysisError
 from .analyse import (compact_path, frictional_samples, make_gap_grid, prediction_references, sample_of,
                       state_result, summary_rows, write_compact)
+from .landmarks import complete_cycles
 from .paths import git_commit
 from .summary import stem_key
 
 MODULI_COLUMNS = ("B", "G", "BV", "GV")     # summary.tsv columns the analysis adds (doc/moduli.md)
 JOB_COLUMNS = ["series", "sample", "states", "steps", "wall_s", "commit", "host", "cpu", "exported", "command"]
-TABLE_BEGIN = "<!-- jobs table: python3 -m analysis.dataset jobs DEST writes what follows -->"
+TABLE_BEGIN = "<!-- jobs table: python3 -m isopack_analysis.dataset jobs DEST writes what follows -->"
 TABLE_END = "<!-- end of the jobs table -->"
 
 
@@ -109,8 +110,8 @@ def _write_jobs(dest, summary, jobs):
 
 
 def run_provenance(run_dir, job):
-    """The commit(s) and driver command(s) that ran `job`, from run_dir/run.json (analysis/runrecord.py):
-    every recorded invocation that listed the job, oldest first. A run directory without a record
+    """The commit(s) and driver command(s) that ran `job`, from run_dir/run.json (runrecord.py): every
+    recorded invocation that listed the job, oldest first. A run directory without a record
     (made before run.json existed) gives this checkout's commit and no command."""
     try:
         with open(os.path.join(run_dir, "run.json")) as handle:
@@ -141,12 +142,12 @@ def jobs_table(dest):
 
 def cycle_complete(states):
     """'yes' when a job's states (summary rows in state order) end back at the start pressure on the
-    way down, else the leg and pressure of its last state."""
+    way down (landmarks.complete_cycles), else the leg and pressure of its last state."""
     if not states:
         return "no state"
-    first, last = states[0], states[-1]
-    if last["leg"] == "down" and abs(float(last["P"]) / float(first["P"]) - 1.0) < 1e-6:
+    if complete_cycles(states):
         return "yes"
+    last = states[-1]
     return f"no: last {last['leg']} at {float(last['P']):.3g} Pa"
 
 
@@ -201,7 +202,8 @@ def dataset_bytes(dest):
 
 
 def parse(argv):
-    parser = argparse.ArgumentParser(prog="analysis.dataset", description="Reference datasets (doc/analysis.md).")
+    parser = argparse.ArgumentParser(prog="isopack_analysis.dataset",
+                                     description="Reference datasets (doc/analysis.md).")
     commands = parser.add_subparsers(dest="command", required=True)
     export_command = commands.add_parser("export", help="add runs' states to a dataset directory",
                                          description="Writes DEST/summary.tsv, DEST/jobs.tsv and DEST/states/*.npz "

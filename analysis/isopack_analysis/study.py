@@ -10,6 +10,7 @@ import os
 import sys
 
 from . import drivers, runner
+from .jobs import Job, protocol_seed
 from .paths import root_dir
 from .progress import Progress
 
@@ -50,8 +51,8 @@ def study_jobs(series_names, samples, n, pmax=None):
         if pmax is not None and top == 1e8:
             top = pmax
         for sample in range(1, samples + 1):
-            jobs.append(runner.Job(series=name, sample=sample, protocol=protocol, n=n,
-                                   seed=runner.protocol_seed(protocol, sample), pmax=top, mu=mu, source=source))
+            jobs.append(Job(series=name, sample=sample, protocol=protocol, n=n,
+                            seed=protocol_seed(protocol, sample), pmax=top, mu=mu, source=source))
     return jobs
 
 

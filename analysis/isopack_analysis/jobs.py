@@ -1,0 +1,52 @@
+"""What a job of a study is (one sample of one series), the decks it runs and the pressures of its
+cycle: what the runner runs and the run record records (runner.py, runrecord.py), both standing on
+this module and not on each other."""
+import math
+from dataclasses import dataclass, field
+
+from .reference import TABLE_I
+
+
+@dataclass
+class Job:
+    """One sample of one series. `source` names the series whose assembled state it cycles (A0 and
+    the short A cycles start from A's), or None when it assembles its own."""
+    series: str
+    sample: int
+    protocol: str
+    n: int
+    seed: int
+    pmax: float = 1e8
+    mu: float = 0.3
+    source: str = None
+    extra: dict = field(default_factory=dict)    # more deck variables (both decks)
+    cycle: bool = True
+
+    @property
+    def name(self):
+        return f"{self.series}-{self.sample}"
+
+    @property
+    def pressure(self):
+        return float(self.extra.get("P0", TABLE_I[self.protocol]["P"]))    # Table I's pressure
+
+    def assembled_stem(self, series=None):
+        return f"{series or self.series}-{self.sample}-00-assemble"
+
+
+def protocol_seed(protocol, sample):
+    """Independent gas for every protocol and sample (A0 and the short cycles share A's)."""
+    return 1000 * sample + "ABCD".index(protocol) + 1
+
+
+def job_decks(job):
+    """The decks a job runs: assemble.lmp unless it starts from another series' state, cycle.lmp
+    unless it only assembles."""
+    return ([] if job.source else ["assemble.lmp"]) + (["cycle.lmp"] if job.cycle else [])
+
+
+def cycle_pressures(p0, pmax):
+    """The imposed pressures of a cycle, as cycle.lmp computes them."""
+    up = round(2.0 * math.log10(pmax / p0))
+    levels = [p0 * 10.0 ** (0.5 * k) for k in range(up + 1)]
+    return levels + levels[-2::-1]
