@@ -20,7 +20,7 @@ import time
 from . import AnalysisError
 from .analyse import (compact_path, frictional_samples, make_gap_grid, prediction_references, sample_of,
                       state_result, summary_rows, write_compact)
-from .landmarks import complete_cycles
+from .landmarks import cycle_ends
 from .paths import git_commit
 from .summary import stem_key
 
@@ -142,10 +142,10 @@ def jobs_table(dest):
 
 def cycle_complete(states):
     """'yes' when a job's states (summary rows in state order) end back at the start pressure on the
-    way down (landmarks.complete_cycles), else the leg and pressure of its last state."""
+    way down (landmarks.cycle_ends), else the leg and pressure of its last state."""
     if not states:
         return "no state"
-    if complete_cycles(states):
+    if cycle_ends(states):
         return "yes"
     last = states[-1]
     return f"no: last {last['leg']} at {float(last['P']):.3g} Pa"

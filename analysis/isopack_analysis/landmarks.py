@@ -46,21 +46,28 @@ def _assembled_line(name, assembled, left_out=0):
     return line + (f" (+{left_out} not equilibrated, left out)" if left_out else "")
 
 
+def cycle_ends(states):
+    """(assembled row, last row) of one sample's states (in state order) if its cycle is complete: the
+    last state is a `down` state back at the pressure of the assembled state; else None. The one
+    definition of "after the cycle" (z* after it, the change of Phi over it) for these lines,
+    compare.py and the jobs table of a dataset (rows as read_summary or dataset.read_table gives them)."""
+    start = next((row for row in states if row["leg"] == "assemble"), None)
+    if start and states[-1]["leg"] == "down" and math.isclose(float(states[-1]["P"]), float(start["P"]),
+                                                              rel_tol=1e-6):
+        return start, states[-1]
+    return None
+
+
 def complete_cycles(rows):
-    """{(series, sample): (assembled row, last row)} of the samples whose cycle is complete: their last
-    state (by index) is a `down` state back at the pressure of the assembled state. The one definition
-    of "after the cycle" (z* after it, the change of Phi over it) for these lines, compare.py and the
-    jobs table of a dataset (rows as read_summary or dataset.read_table gives them)."""
+    """{(series, sample): (assembled row, last row)} of the samples whose cycle is complete (cycle_ends)."""
     by_sample = {}
     for row in rows:
         by_sample.setdefault((row["series"], row["sample"]), []).append(row)
     complete = {}
     for key, states in by_sample.items():
-        states = sorted(states, key=lambda row: int(STEM.match(row["state"])["index"]))
-        start = [row for row in states if row["leg"] == "assemble"]
-        last = states[-1]
-        if start and last["leg"] == "down" and math.isclose(float(last["P"]), float(start[0]["P"]), rel_tol=1e-6):
-            complete[key] = (start[0], last)
+        ends = cycle_ends(sorted(states, key=lambda row: int(STEM.match(row["state"])["index"])))
+        if ends:
+            complete[key] = ends
     return complete
 
 
