@@ -1,6 +1,6 @@
 // The variables of the IsoPack decks (lammps-inputs/variables.tsv) and their checks, pure and
 // header-only: the command check_variables (check_variables.cpp) applies them to the variables
-// given with -var, and analysis/deckvars.py applies the same table, with the same forms and
+// given with -var, and analysis/isopack_analysis/deckvars.py applies the same table, with the same forms and
 // messages, to the drivers' --var (doc/study.md, "Variables").
 //
 // The table has one line per variable, tab-separated: name, decks (`all`, or deck file names
@@ -169,7 +169,7 @@ inline std::string value_problem(const std::string &form, const std::string &val
   return ok ? "" : description;
 }
 
-// The message for one variable of a deck ("" if it is fine): as analysis/deckvars.py words it.
+// The message for one variable of a deck ("" if it is fine): as analysis/isopack_analysis/deckvars.py words it.
 inline std::string variable_message(const std::string &deck, const DeckVariable &variable, const std::string &value)
 {
   const std::string problem = value_problem(variable.form, value);

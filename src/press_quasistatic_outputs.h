@@ -1,6 +1,6 @@
 // The outputs of fix press/quasistatic (its global vector, 1-based as in f_ID[i]), named once:
 // the fix's compute_vector(), the tests, and lammps-inputs/cell_outputs.lmp (LAMMPS variables
-// cell_NAME for the decks, bench/ and analysis/progress.py), which the test
+// cell_NAME for the decks, bench/ and analysis/isopack_analysis/progress.py), which the test
 // PressQuasistatic.OutputNamesFileIsTheFixs checks against this table (doc/fix_press_quasistatic.md).
 //
 // Pure, no LAMMPS dependency.
