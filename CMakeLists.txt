@@ -44,7 +44,8 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 # Listed, not globbed (as LAMMPS's plugin examples): a new style adds its files here.
 set(ISOPACK_PAIR_SOURCES
   src/pair_gran_hertz_mindlin.cpp src/pair_gran_hertz_mindlin_batched.cpp
-  src/pair_gran_hertz_mindlin_near.cpp src/pair_gran_hertz_mindlin_scalar.cpp)
+  src/pair_gran_hertz_mindlin_coefficients.cpp src/pair_gran_hertz_mindlin_near.cpp
+  src/pair_gran_hertz_mindlin_scalar.cpp)
 set(ISOPACK_STYLE_SOURCES ${ISOPACK_PAIR_SOURCES}
   src/check_variables.cpp src/compute_contact_local.cpp src/compute_packing.cpp src/compute_structure_factor.cpp
   src/fix_press_quasistatic.cpp src/fix_press_quasistatic_measure.cpp src/fix_press_quasistatic_settings.cpp

@@ -87,6 +87,7 @@ class FixPressQuasistatic : public Fix {
   bigint nonfinite_grains = 0;            // all ranks
   int nonfinite_kinds_all = 0;            // bits: position, velocity, spin, force, torque
 
+  class KeywordParser;    // the constructor's keywords (fix_press_quasistatic_settings.cpp)
   void check_box();
   void check_finite();
   void check_time_step();

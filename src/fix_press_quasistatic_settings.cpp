@@ -1,6 +1,7 @@
 /* ----------------------------------------------------------------------
-   IsoPack: fix press/quasistatic (doc/fix_press_quasistatic.md): its keywords (the constructor),
-   the targets and imax as numbers or equal-style variables.
+   IsoPack: fix press/quasistatic (doc/fix_press_quasistatic.md): its keywords (the constructor,
+   through KeywordParser: a table of keywords, a small function each), the targets and imax as
+   numbers or equal-style variables.
 ------------------------------------------------------------------------- */
 
 #include "fix_press_quasistatic.h"
@@ -23,101 +24,183 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
+#include <utility>
 #include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
+
+namespace {
+const char USAGE[] = "fix press/quasistatic: expected 'fix ID group press/quasistatic "
+                     "iso P | x Px y Py z Pz [imax I] [relax c] [response c] [tolerance force eF stress eS energy eE] "
+                     "[spin release|keep]'";
+}    // namespace
+
+// The constructor's words after the style name, read keyword by keyword into the fix's settings.
+// A nested class, so that it may set the fix's private settings while the fix's header only declares it.
+class FixPressQuasistatic::KeywordParser {
+ public:
+  KeywordParser(FixPressQuasistatic &fix, int narg, char **arg) : fix(fix), error(fix.error), narg(narg), arg(arg) {}
+  void parse();
+
+ private:
+  FixPressQuasistatic &fix;
+  Error *error;
+  const int narg;
+  char **const arg;
+  int iarg = 3;                             // the keyword being read
+  bool given[3] = {false, false, false};    // the axes whose target stress is set
+
+  const char *value_of_keyword() const;
+  void give_target(int axis);
+  void parse_iso();
+  void parse_axis();
+  void parse_imax();
+  void parse_cell_constant();
+  void parse_spin();
+  void parse_tolerance();
+  bool parse_tolerance_entry();
+  void check_every_target_given() const;
+};
+
+void FixPressQuasistatic::KeywordParser::parse()
+{
+  using Parse = void (KeywordParser::*)();
+  static const std::pair<const char *, Parse> KEYWORDS[] = {
+      {"iso", &KeywordParser::parse_iso},
+      {"x", &KeywordParser::parse_axis},
+      {"y", &KeywordParser::parse_axis},
+      {"z", &KeywordParser::parse_axis},
+      {"imax", &KeywordParser::parse_imax},
+      {"relax", &KeywordParser::parse_cell_constant},
+      {"response", &KeywordParser::parse_cell_constant},
+      {"spin", &KeywordParser::parse_spin},
+      {"tolerance", &KeywordParser::parse_tolerance},
+  };
+  while (iarg < narg) {
+    const char *key = arg[iarg];
+    const auto *known = std::find_if(std::begin(KEYWORDS), std::end(KEYWORDS),
+                                     [key](const auto &keyword) { return strcmp(keyword.first, key) == 0; });
+    if (known == std::end(KEYWORDS)) error->all(FLERR, "fix press/quasistatic: unknown keyword '{}'; {}", key, USAGE);
+    (this->*known->second)();
+  }
+  check_every_target_given();
+}
+
+// The one value after the keyword being read.
+const char *FixPressQuasistatic::KeywordParser::value_of_keyword() const
+{
+  if (iarg + 1 >= narg)
+    error->all(FLERR, "fix press/quasistatic: keyword '{}' needs 1 value(s); {}", arg[iarg], USAGE);
+  return arg[iarg + 1];
+}
+
+// A target given twice (iso and x, or x twice) would silently override the first.
+void FixPressQuasistatic::KeywordParser::give_target(int axis)
+{
+  if (given[axis])
+    error->all(FLERR, "fix press/quasistatic: the target stress along {} is given twice ('{}' after 'iso' or '{}'); "
+                      "give either 'iso P' or all of 'x Px y Py z Pz'", AXIS_NAME[axis], arg[iarg], AXIS_NAME[axis]);
+  given[axis] = true;
+}
+
+// iso P
+void FixPressQuasistatic::KeywordParser::parse_iso()
+{
+  const char *value = value_of_keyword();
+  for (int axis = 0; axis < 3; axis++) {
+    give_target(axis);
+    fix.parse_setting(fix.targets[axis], value, "iso");
+  }
+  iarg += 2;
+}
+
+// x Px, y Py or z Pz
+void FixPressQuasistatic::KeywordParser::parse_axis()
+{
+  const char *value = value_of_keyword();
+  const int axis = arg[iarg][0] - 'x';
+  give_target(axis);
+  fix.parse_setting(fix.targets[axis], value, arg[iarg]);
+  iarg += 2;
+}
+
+// imax I
+void FixPressQuasistatic::KeywordParser::parse_imax()
+{
+  const char *value = value_of_keyword();
+  fix.parse_setting(fix.imax, value, "imax");
+  if (fix.imax.variable.empty() && fix.imax.value <= 0.0)
+    error->all(FLERR, "fix press/quasistatic: imax must be > 0, got {}", value);
+  iarg += 2;
+}
+
+// relax c or response c: constants of the cell law (cell_controller.h)
+void FixPressQuasistatic::KeywordParser::parse_cell_constant()
+{
+  const char *value = value_of_keyword();
+  const std::string key = arg[iarg];
+  double &constant = key == "relax" ? fix.cell.relaxation : fix.cell.response;
+  constant = utils::numeric(FLERR, value, false, fix.lmp);
+  if (constant <= 0.0) error->all(FLERR, "fix press/quasistatic: {} must be a number > 0, got {}", key, value);
+  iarg += 2;
+}
+
+// spin release|keep
+void FixPressQuasistatic::KeywordParser::parse_spin()
+{
+  const std::string value = value_of_keyword();
+  if (value != "release" && value != "keep")
+    error->all(FLERR, "fix press/quasistatic: spin expects 'release' or 'keep', got '{}'", value);
+  fix.release_spin = value == "release";
+  iarg += 2;
+}
+
+// tolerance followed by one or more of force eF, stress eS, energy eE
+void FixPressQuasistatic::KeywordParser::parse_tolerance()
+{
+  iarg++;
+  int read = 0;
+  while (iarg < narg && parse_tolerance_entry()) read++;
+  if (read == 0)
+    error->all(FLERR, "fix press/quasistatic: tolerance expects one or more of 'force eF', "
+                      "'stress eS', 'energy eE'");
+}
+
+// One "force eF", "stress eS" or "energy eE" at iarg; false, reading nothing, if iarg holds another word.
+bool FixPressQuasistatic::KeywordParser::parse_tolerance_entry()
+{
+  const std::string which = arg[iarg];
+  double *tolerance = which == "force" ? &fix.tolerances.force
+      : which == "stress"              ? &fix.tolerances.stress
+      : which == "energy"              ? &fix.tolerances.energy
+                                       : nullptr;
+  if (!tolerance) return false;
+  if (iarg + 1 >= narg)
+    error->all(FLERR, "fix press/quasistatic: tolerance {} needs a value (a number > 0); {}", which, USAGE);
+  *tolerance = utils::numeric(FLERR, arg[iarg + 1], false, fix.lmp);
+  if (*tolerance <= 0.0)
+    error->all(FLERR, "fix press/quasistatic: tolerance {} must be > 0, got {}", which, arg[iarg + 1]);
+  iarg += 2;
+  return true;
+}
+
+void FixPressQuasistatic::KeywordParser::check_every_target_given() const
+{
+  for (int axis = 0; axis < 3; axis++)
+    if (!given[axis])
+      error->all(FLERR, "fix press/quasistatic: no target stress along {}: give 'iso P' or all of 'x Px y Py z Pz'",
+                 AXIS_NAME[axis]);
+}
 
 FixPressQuasistatic::FixPressQuasistatic(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), release_spin(true), pressure(nullptr), list(nullptr), hertz_mindlin(nullptr), mean_diameter(0.0),
     mean_mass(0.0), grain_count(0), coordination(0.0), solid_fraction(0.0), rotational_energy_ratio(0.0),
     spin_releases(0), network_losses(0)
 {
-  const std::string usage = "fix press/quasistatic: expected 'fix ID group press/quasistatic "
-                            "iso P | x Px y Py z Pz [imax I] [relax c] [response c] [tolerance force eF stress eS energy eE] "
-                            "[spin release|keep]'";
-  imax.value = cell.imax;
-  bool given[3] = {false, false, false};
-  int iarg = 3;
-  while (iarg < narg) {
-    const std::string key = arg[iarg];
-    auto need = [&](int n) {
-      if (iarg + n >= narg) error->all(FLERR, "fix press/quasistatic: keyword '{}' needs {} value(s); {}", key, n, usage);
-    };
-    // a target given twice (iso and x, or x twice) would silently override the first
-    auto give = [&](int k) {
-      if (given[k])
-        error->all(FLERR, "fix press/quasistatic: the target stress along {} is given twice ('{}' after 'iso' or '{}'); "
-                          "give either 'iso P' or all of 'x Px y Py z Pz'", AXIS_NAME[k], key, AXIS_NAME[k]);
-      given[k] = true;
-    };
-    if (key == "iso") {
-      need(1);
-      for (int k = 0; k < 3; k++) {
-        give(k);
-        parse_setting(targets[k], arg[iarg + 1], "iso");
-      }
-      iarg += 2;
-    } else if (key == "x" || key == "y" || key == "z") {
-      need(1);
-      const int k = key[0] - 'x';
-      give(k);
-      parse_setting(targets[k], arg[iarg + 1], arg[iarg]);
-      iarg += 2;
-    } else if (key == "imax") {
-      need(1);
-      parse_setting(imax, arg[iarg + 1], "imax");
-      if (imax.variable.empty() && imax.value <= 0.0)
-        error->all(FLERR, "fix press/quasistatic: imax must be > 0, got {}", arg[iarg + 1]);
-      iarg += 2;
-    } else if (key == "relax") {
-      need(1);
-      cell.relaxation = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (cell.relaxation <= 0.0)
-        error->all(FLERR, "fix press/quasistatic: relax must be a number > 0, got {}", arg[iarg + 1]);
-      iarg += 2;
-    } else if (key == "response") {
-      need(1);
-      cell.response = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (cell.response <= 0.0)
-        error->all(FLERR, "fix press/quasistatic: response must be a number > 0, got {}", arg[iarg + 1]);
-      iarg += 2;
-    } else if (key == "spin") {
-      need(1);
-      const std::string value = arg[iarg + 1];
-      if (value != "release" && value != "keep")
-        error->all(FLERR, "fix press/quasistatic: spin expects 'release' or 'keep', got '{}'", value);
-      release_spin = value == "release";
-      iarg += 2;
-    } else if (key == "tolerance") {
-      iarg++;
-      int read = 0;
-      while (iarg < narg) {
-        const std::string which = arg[iarg];
-        double *slot = which == "force" ? &tolerances.force
-            : which == "stress"         ? &tolerances.stress
-            : which == "energy"         ? &tolerances.energy
-                                        : nullptr;
-        if (!slot) break;
-        if (iarg + 1 >= narg)
-          error->all(FLERR, "fix press/quasistatic: tolerance {} needs a value (a number > 0); {}", which, usage);
-        *slot = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-        if (*slot <= 0.0)
-          error->all(FLERR, "fix press/quasistatic: tolerance {} must be > 0, got {}", which, arg[iarg + 1]);
-        iarg += 2;
-        read++;
-      }
-      if (read == 0)
-        error->all(FLERR, "fix press/quasistatic: tolerance expects one or more of 'force eF', "
-                          "'stress eS', 'energy eE'");
-    } else {
-      error->all(FLERR, "fix press/quasistatic: unknown keyword '{}'; {}", key, usage);
-    }
-  }
-  for (int k = 0; k < 3; k++)
-    if (!given[k])
-      error->all(FLERR, "fix press/quasistatic: no target stress along {}: give 'iso P' or all of 'x Px y Py z Pz'",
-                 AXIS_NAME[k]);
+  imax.value = cell.imax;    // the cell law's default unless the deck gives imax
+  KeywordParser(*this, narg, arg).parse();
 
   check_box();
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)

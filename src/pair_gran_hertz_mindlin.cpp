@@ -1,9 +1,11 @@
 /* ----------------------------------------------------------------------
    IsoPack: pair style gran/hertz/mindlin (doc/pair_gran_hertz_mindlin.md).
-   The LAMMPS plumbing: settings, coefficients, init, restart, the choice of loop each force
-   evaluation takes; the loops are in pair_gran_hertz_mindlin_batched.cpp (the common step),
-   _scalar.cpp (set-up, recording, dissipation; the measurement interface) and _near.cpp (the
-   near-pair list). The history pattern follows src/GRANULAR/pair_granular.cpp.
+   The LAMMPS plumbing: the history fix, the pair_style settings and their restart form, init, the
+   choice of loop each force evaluation takes; the per-type coefficients (pair_coeff, mixing, their
+   restart form) are in pair_gran_hertz_mindlin_coefficients.cpp, the loops in
+   pair_gran_hertz_mindlin_batched.cpp (the common step), _scalar.cpp (set-up, recording,
+   dissipation; the measurement interface) and _near.cpp (the near-pair list). The history pattern
+   follows src/GRANULAR/pair_granular.cpp.
 ------------------------------------------------------------------------- */
 
 #include "pair_gran_hertz_mindlin.h"
@@ -18,7 +20,6 @@
 #include "fix_dummy.h"
 #include "fix_neigh_history.h"
 #include "force.h"
-#include "memory.h"
 #include "modify.h"
 #include "neighbor.h"
 #include "update.h"
@@ -32,7 +33,6 @@ using namespace LAMMPS_NS;
 // and the history in a restart file would no longer find its fix (lammps-notes.md).
 static const char HISTORY_FIX_ID[] = "ISOPACK_HERTZ_MINDLIN_HISTORY";
 static const char HISTORY_DUMMY_ID[] = "ISOPACK_HERTZ_MINDLIN_HISTORY_DUMMY";
-static const char COEFF_USAGE[] = "pair_coeff I J E nu mu zeta";
 
 PairGranHertzMindlin::PairGranHertzMindlin(LAMMPS *lmp) :
     Pair(lmp), affine_flag(1), youngs_pair(nullptr), poisson_pair(nullptr), mu_pair(nullptr),
@@ -64,35 +64,7 @@ PairGranHertzMindlin::~PairGranHertzMindlin()
   delete[] pvector;
   if (modify->get_fix_by_id(HISTORY_FIX_ID)) modify->delete_fix(HISTORY_FIX_ID);
   if (modify->get_fix_by_id(HISTORY_DUMMY_ID)) modify->delete_fix(HISTORY_DUMMY_ID);
-  if (allocated) {
-    memory->destroy(setflag);
-    memory->destroy(cutsq);
-    memory->destroy(youngs_pair);
-    memory->destroy(poisson_pair);
-    memory->destroy(mu_pair);
-    memory->destroy(zeta_pair);
-    delete[] contact_coeffs[0];
-    delete[] contact_coeffs;
-    delete[] maxrad;
-  }
-}
-
-void PairGranHertzMindlin::allocate()
-{
-  allocated = 1;
-  const int n = atom->ntypes + 1;
-  memory->create(setflag, n, n, "pair:setflag");
-  memory->create(cutsq, n, n, "pair:cutsq");
-  memory->create(youngs_pair, n, n, "pair:youngs");
-  memory->create(poisson_pair, n, n, "pair:poisson");
-  memory->create(mu_pair, n, n, "pair:mu");
-  memory->create(zeta_pair, n, n, "pair:zeta");
-  for (int i = 0; i < n; i++)
-    for (int j = 0; j < n; j++) setflag[i][j] = 0;
-  contact_coeffs = new isopack::ContactCoefficients *[n];
-  contact_coeffs[0] = new isopack::ContactCoefficients[n * n]();
-  for (int i = 1; i < n; i++) contact_coeffs[i] = contact_coeffs[0] + i * n;
-  maxrad = new double[n]();
+  if (allocated) deallocate();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -128,48 +100,39 @@ void PairGranHertzMindlin::settings(int narg, char **arg)
   }
 }
 
-void PairGranHertzMindlin::coeff(int narg, char **arg)
+// The settings as ints: a negative count, then that many flags. Files written before `near` was
+// stored begin with the first of four flags (0 or 1), and read as near yes.
+static constexpr int RESTART_FLAGS = 5;
+
+void PairGranHertzMindlin::write_restart_settings(FILE *fp)
 {
-  if (narg != 6)
-    error->all(FLERR, "Pair_coeff gran/hertz/mindlin takes 6 arguments, got {}; expected: {}", narg,
-               COEFF_USAGE);
-  if (!allocated) allocate();
-
-  int ilo, ihi, jlo, jhi;
-  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
-  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
-  const double youngs = utils::numeric(FLERR, arg[2], false, lmp);
-  const double poisson = utils::numeric(FLERR, arg[3], false, lmp);
-  const double mu = utils::numeric(FLERR, arg[4], false, lmp);
-  const double zeta = utils::numeric(FLERR, arg[5], false, lmp);
-  const std::string problem = coefficient_problem(youngs, poisson, mu, zeta);
-  if (!problem.empty()) error->all(FLERR, "Pair_coeff gran/hertz/mindlin: {} ({})", problem, COEFF_USAGE);
-
-  int count = 0;
-  for (int i = ilo; i <= ihi; i++) {
-    for (int j = MAX(jlo, i); j <= jhi; j++) {
-      youngs_pair[i][j] = youngs;
-      poisson_pair[i][j] = poisson;
-      mu_pair[i][j] = mu;
-      zeta_pair[i][j] = zeta;
-      setflag[i][j] = 1;
-      count++;
-    }
-  }
-  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients: no type pair matches");
+  const int flags[1 + RESTART_FLAGS] = {-RESTART_FLAGS, options.coulomb_total ? 1 : 0, options.rescale ? 1 : 0,
+                                        affine_flag, options.track_dissipation ? 1 : 0, near_pairs.enabled ? 1 : 0};
+  fwrite(flags, sizeof(int), 1 + RESTART_FLAGS, fp);
 }
 
-// What is wrong with a set of coefficients ("" if nothing): pair_coeff and restart files alike, and
-// NaN or infinity is never in range.
-std::string PairGranHertzMindlin::coefficient_problem(double youngs, double poisson, double mu, double zeta)
+void PairGranHertzMindlin::read_restart_settings(FILE *fp)
 {
-  if (!(youngs > 0.0 && std::isfinite(youngs))) return fmt::format("Young's modulus E = {} must be > 0", youngs);
-  // -1 < nu <= 1/2: the bulk and shear moduli of an isotropic elastic solid are positive (1/2: incompressible)
-  if (!(poisson > -1.0 && poisson <= 0.5))
-    return fmt::format("Poisson ratio nu = {} must be a number in (-1, 0.5]", poisson);
-  if (!(mu >= 0.0 && std::isfinite(mu))) return fmt::format("friction coefficient mu = {} must be >= 0", mu);
-  if (!(zeta >= 0.0 && std::isfinite(zeta))) return fmt::format("damping ratio zeta = {} must be >= 0", zeta);
-  return "";
+  int flags[1 + RESTART_FLAGS] = {0, 0, 0, 0, 0, 1};
+  if (comm->me == 0) {
+    utils::sfread(FLERR, flags, sizeof(int), 1, fp, nullptr, error);
+    const int count = flags[0] < 0 ? -flags[0] : 4;
+    if (count > RESTART_FLAGS)
+      error->one(FLERR, "Pair gran/hertz/mindlin: the restart file holds {} settings, this plugin knows {}: it was "
+                        "written by a newer IsoPack", count, RESTART_FLAGS);
+    if (flags[0] >= 0) {    // the old form: flags[0] was the first flag
+      flags[1] = flags[0];
+      utils::sfread(FLERR, &flags[2], sizeof(int), count - 1, fp, nullptr, error);
+    } else {
+      utils::sfread(FLERR, &flags[1], sizeof(int), count, fp, nullptr, error);
+    }
+  }
+  MPI_Bcast(flags, 1 + RESTART_FLAGS, MPI_INT, 0, world);
+  options.coulomb_total = flags[1] != 0;
+  options.rescale = flags[2] != 0;
+  affine_flag = flags[3];
+  options.track_dissipation = flags[4] != 0;
+  near_pairs.enabled = flags[5] != 0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -198,38 +161,6 @@ void PairGranHertzMindlin::init_style()
   for (int i = 0; i < atom->nlocal; i++)
     local_max[atom->type[i]] = MAX(local_max[atom->type[i]], atom->radius[i]);
   MPI_Allreduce(&local_max[1], &maxrad[1], ntypes, MPI_DOUBLE, MPI_MAX, world);
-}
-
-// (LAMMPS's Pair::init() has checked that every I I entry is set: "All pair coeffs are not set")
-void PairGranHertzMindlin::mix_coefficients(int i, int j)
-{
-  if (setflag[i][j]) return;
-  mu_pair[i][j] = std::sqrt(mu_pair[i][i] * mu_pair[j][j]);
-  zeta_pair[i][j] = std::sqrt(zeta_pair[i][i] * zeta_pair[j][j]);
-}
-
-double PairGranHertzMindlin::init_one(int i, int j)
-{
-  mix_coefficients(i, j);
-  isopack::ContactCoefficients c;
-  if (setflag[i][j] && i != j) {
-    // An explicit I J entry describes the pair as one material on both sides.
-    c.effective_modulus = isopack::effective_modulus(youngs_pair[i][j], poisson_pair[i][j],
-                                                     youngs_pair[i][j], poisson_pair[i][j]);
-    c.effective_shear_modulus = isopack::effective_shear_modulus(youngs_pair[i][j], poisson_pair[i][j],
-                                                                 youngs_pair[i][j], poisson_pair[i][j]);
-  } else {
-    c.effective_modulus = isopack::effective_modulus(youngs_pair[i][i], poisson_pair[i][i],
-                                                     youngs_pair[j][j], poisson_pair[j][j]);
-    c.effective_shear_modulus = isopack::effective_shear_modulus(youngs_pair[i][i], poisson_pair[i][i],
-                                                                 youngs_pair[j][j], poisson_pair[j][j]);
-  }
-  c.friction = mu_pair[i][j];
-  c.damping_ratio = zeta_pair[i][j];
-  contact_coeffs[i][j] = contact_coeffs[j][i] = c;
-  mu_pair[j][i] = mu_pair[i][j];
-  zeta_pair[j][i] = zeta_pair[i][j];
-  return maxrad[i] + maxrad[j];
 }
 
 void PairGranHertzMindlin::reset_dt()
@@ -325,79 +256,6 @@ void PairGranHertzMindlin::transfer_history(double *source, double *target, int,
 }
 
 /* ---------------------------------------------------------------------- */
-
-void PairGranHertzMindlin::write_restart(FILE *fp)
-{
-  write_restart_settings(fp);
-  for (int i = 1; i <= atom->ntypes; i++) {
-    for (int j = i; j <= atom->ntypes; j++) {
-      fwrite(&setflag[i][j], sizeof(int), 1, fp);
-      if (!setflag[i][j]) continue;
-      const double values[4] = {youngs_pair[i][j], poisson_pair[i][j], mu_pair[i][j], zeta_pair[i][j]};
-      fwrite(values, sizeof(double), 4, fp);
-    }
-  }
-}
-
-void PairGranHertzMindlin::read_restart(FILE *fp)
-{
-  read_restart_settings(fp);
-  allocate();
-  const int me = comm->me;
-  for (int i = 1; i <= atom->ntypes; i++) {
-    for (int j = i; j <= atom->ntypes; j++) {
-      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
-      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
-      if (!setflag[i][j]) continue;
-      double values[4];
-      if (me == 0) utils::sfread(FLERR, values, sizeof(double), 4, fp, nullptr, error);
-      MPI_Bcast(values, 4, MPI_DOUBLE, 0, world);
-      const std::string problem = coefficient_problem(values[0], values[1], values[2], values[3]);
-      if (!problem.empty())
-        error->all(FLERR, "Pair gran/hertz/mindlin: the restart file holds bad coefficients for types {} {}: {}", i, j,
-                   problem);
-      youngs_pair[i][j] = values[0];
-      poisson_pair[i][j] = values[1];
-      mu_pair[i][j] = values[2];
-      zeta_pair[i][j] = values[3];
-    }
-  }
-}
-
-// The settings as ints: a negative count, then that many flags. Files written before `near` was
-// stored begin with the first of four flags (0 or 1), and read as near yes.
-static constexpr int RESTART_FLAGS = 5;
-
-void PairGranHertzMindlin::write_restart_settings(FILE *fp)
-{
-  const int flags[1 + RESTART_FLAGS] = {-RESTART_FLAGS, options.coulomb_total ? 1 : 0, options.rescale ? 1 : 0,
-                                        affine_flag, options.track_dissipation ? 1 : 0, near_pairs.enabled ? 1 : 0};
-  fwrite(flags, sizeof(int), 1 + RESTART_FLAGS, fp);
-}
-
-void PairGranHertzMindlin::read_restart_settings(FILE *fp)
-{
-  int flags[1 + RESTART_FLAGS] = {0, 0, 0, 0, 0, 1};
-  if (comm->me == 0) {
-    utils::sfread(FLERR, flags, sizeof(int), 1, fp, nullptr, error);
-    const int count = flags[0] < 0 ? -flags[0] : 4;
-    if (count > RESTART_FLAGS)
-      error->one(FLERR, "Pair gran/hertz/mindlin: the restart file holds {} settings, this plugin knows {}: it was "
-                        "written by a newer IsoPack", count, RESTART_FLAGS);
-    if (flags[0] >= 0) {    // the old form: flags[0] was the first flag
-      flags[1] = flags[0];
-      utils::sfread(FLERR, &flags[2], sizeof(int), count - 1, fp, nullptr, error);
-    } else {
-      utils::sfread(FLERR, &flags[1], sizeof(int), count, fp, nullptr, error);
-    }
-  }
-  MPI_Bcast(flags, 1 + RESTART_FLAGS, MPI_INT, 0, world);
-  options.coulomb_total = flags[1] != 0;
-  options.rescale = flags[2] != 0;
-  affine_flag = flags[3];
-  options.track_dissipation = flags[4] != 0;
-  near_pairs.enabled = flags[5] != 0;
-}
 
 void *PairGranHertzMindlin::extract(const char *name, int &dim)
 {

@@ -1,7 +1,8 @@
 /* -*- c++ -*- ----------------------------------------------------------
    IsoPack: pair style gran/hertz/mindlin (doc/pair_gran_hertz_mindlin.md)
    The contact law itself is in contact_law.h; this class is the LAMMPS bookkeeping, in
-   pair_gran_hertz_mindlin.cpp (plumbing), _batched.cpp, _scalar.cpp and _near.cpp (its loops).
+   pair_gran_hertz_mindlin.cpp (plumbing), _coefficients.cpp (per-type coefficients), _batched.cpp,
+   _scalar.cpp and _near.cpp (its loops).
 ------------------------------------------------------------------------- */
 
 #ifdef PAIR_CLASS
@@ -127,6 +128,7 @@ class PairGranHertzMindlin : public Pair {
   void check_coincident();
   bool contact_records_wanted() const;
   void allocate();
+  void deallocate();
   void compute_batched(int eflag, const double *gradient, bool affine);
   void compute_scalar(int eflag, const double *gradient, bool affine, bool advance);
   void update_near_pairs();
