@@ -1,5 +1,6 @@
-"""The committed paper-size dataset (validation/n4000, doc/validation.md): complete, small, and
-rendered by the analysis from itself alone into Table I and the cycle landmarks."""
+"""The committed paper-size datasets (validation/n4000, and validation/n4000-dt15 with the default time
+step; doc/validation.md): complete, small, and rendered by the analysis from themselves alone into
+Table I and the cycle landmarks."""
 import os
 
 import numpy as np
@@ -9,39 +10,44 @@ from isopack_analysis import cli, readers
 from isopack_analysis.dataset import jobs_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-DATASET = os.path.join(ROOT, "validation", "n4000")
+DATASETS = [os.path.join(ROOT, "validation", name) for name in ("n4000", "n4000-dt15")]
 BUDGET_BYTES = 40e6
 
-
-def dataset_rows():
-    return readers.read_summary(DATASET)
+each_dataset = pytest.mark.parametrize("dataset", DATASETS, ids=os.path.basename)
 
 
-def test_every_state_has_its_file_and_no_dump_is_kept():
-    rows = dataset_rows()
+def dataset_rows(dataset):
+    return readers.read_summary(dataset)
+
+
+@each_dataset
+def test_every_state_has_its_file_and_no_dump_is_kept(dataset):
+    rows = dataset_rows(dataset)
     assert rows, "validation/n4000/summary.tsv holds no state"
-    names = set(os.listdir(os.path.join(DATASET, "states")))
+    names = set(os.listdir(os.path.join(dataset, "states")))
     assert {row["state"] + ".npz" for row in rows} == names
-    size = sum(os.path.getsize(os.path.join(DATASET, "states", name)) for name in names)
+    size = sum(os.path.getsize(os.path.join(dataset, "states", name)) for name in names)
     assert size < BUDGET_BYTES
 
 
-def test_every_job_is_in_the_jobs_table_and_the_readme():
-    rows = dataset_rows()
+@each_dataset
+def test_every_job_is_in_the_jobs_table_and_the_readme(dataset):
+    rows = dataset_rows(dataset)
     jobs = {f"{row['series']}-{int(row['sample'])}" for row in rows}
-    with open(os.path.join(DATASET, "jobs.tsv")) as handle:
+    with open(os.path.join(dataset, "jobs.tsv")) as handle:
         table = [line.rstrip("\n").split("\t") for line in handle][1:]
     assert {f"{fields[0]}-{fields[1]}" for fields in table} == jobs
-    with open(os.path.join(DATASET, "README.md")) as handle:
+    with open(os.path.join(dataset, "README.md")) as handle:
         readme = handle.read()
     missing = [job for job in jobs if f"| {job} |" not in readme]
-    assert not missing, f"validation/n4000/README.md does not list the jobs {missing}"
-    assert jobs_table(DATASET) in readme, "README's jobs table is stale: python3 -m isopack_analysis.dataset jobs validation/n4000"
+    assert not missing, f"{dataset}/README.md does not list the jobs {missing}"
+    assert jobs_table(dataset) in readme, f"README's jobs table is stale: python3 -m isopack_analysis.dataset jobs {dataset}"
 
 
-def test_the_dataset_alone_renders_table_one_and_the_cycle_landmarks(tmp_path):
-    rows = dataset_rows()
-    report = cli.run([DATASET], str(tmp_path))
+@each_dataset
+def test_the_dataset_alone_renders_table_one_and_the_cycle_landmarks(dataset, tmp_path):
+    rows = dataset_rows(dataset)
+    report = cli.run([dataset], str(tmp_path))
     with open(os.path.join(str(tmp_path), "table1.md")) as handle:
         table = handle.read().splitlines()
     with open(report) as handle:
