@@ -49,7 +49,7 @@ set(ISOPACK_PAIR_SOURCES
 set(ISOPACK_STYLE_SOURCES ${ISOPACK_PAIR_SOURCES}
   src/check_variables.cpp src/compute_contact_local.cpp src/compute_packing.cpp src/compute_structure_factor.cpp
   src/fix_press_quasistatic.cpp src/fix_press_quasistatic_measure.cpp src/fix_press_quasistatic_settings.cpp
-  src/fix_relax_quasistatic.cpp)
+  src/fix_relax_quasistatic.cpp src/fix_relax_quasistatic_settings.cpp)
 add_library(isopack_styles OBJECT ${ISOPACK_STYLE_SOURCES})
 set_target_properties(isopack_styles PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -1,5 +1,7 @@
 /* ----------------------------------------------------------------------
-   IsoPack: fix relax/quasistatic (doc/fix_relax_quasistatic.md)
+   IsoPack: fix relax/quasistatic (doc/fix_relax_quasistatic.md): the schemes' place in LAMMPS's
+   step, the loops over the group, FIRE's time step, the outputs. The arguments are read in
+   fix_relax_quasistatic_settings.cpp.
 ------------------------------------------------------------------------- */
 
 #include "fix_relax_quasistatic.h"
@@ -27,104 +29,7 @@ namespace {
 
 constexpr double SPHERE_INERTIA = 0.4;    // I = 0.4 m r^2, as fix nve/sphere
 
-const char *const USAGE =
-    "expected 'fix ID group relax/quasistatic paper | drag c contact t_c | fire | cundall c' "
-    "followed by keywords [gate v_name] [dtmax f] [alpha a] [delay N] (doc/fix_relax_quasistatic.md)";
-
 }    // namespace
-
-FixRelaxQuasistatic::FixRelaxQuasistatic(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), scheme(isopack::RelaxScheme::paper), strength(0.0), fire_running(false),
-    contact_time(0.0), contact_index(-1), gate_index(-1), start_dt(0.0), last_gate(1.0), applied_steps(0), fire_stops(0)
-{
-  if (narg < 4) error->all(FLERR, "fix relax/quasistatic: no scheme given; {}", USAGE);
-  if (!isopack::parse_relax_scheme(arg[3], scheme))
-    error->all(FLERR, "fix relax/quasistatic: unknown scheme '{}'; the scheme is one of paper, drag, fire, cundall; {}",
-               arg[3], USAGE);
-  int iarg = 4;
-  // the scheme's own value: drag's rate (in 1/t_c), cundall's coefficient
-  auto positive_number = [&](const char *what, const char *form) {
-    if (iarg >= narg)
-      error->all(FLERR, "fix relax/quasistatic: {} needs {} ({}); {}", arg[3], what, form, USAGE);
-    const char *text = arg[iarg];
-    double value = 0.0;
-    if (!utils::is_double(text) || !((value = std::strtod(text, nullptr)) > 0.0) || !std::isfinite(value))
-      error->all(FLERR, "fix relax/quasistatic: {} expects {} ({}), got '{}'", arg[3], what, form, text);
-    iarg++;
-    return value;
-  };
-  if (scheme == isopack::RelaxScheme::drag) strength = positive_number("its rate", "a number > 0, in 1 / contact time");
-  if (scheme == isopack::RelaxScheme::cundall) {
-    strength = positive_number("its coefficient", "a number in (0, 1)");
-    if (strength >= 1.0)
-      error->all(FLERR, "fix relax/quasistatic: cundall expects its coefficient (a number in (0, 1)), got '{}'",
-                 arg[iarg - 1]);
-  }
-
-  while (iarg < narg) {
-    const std::string key = arg[iarg];
-    if (iarg + 1 >= narg)
-      error->all(FLERR, "fix relax/quasistatic: keyword '{}' needs a value; {}", key, USAGE);
-    const std::string value = arg[iarg + 1];
-    auto number = [&](const char *form) {
-      if (!utils::is_double(value))
-        error->all(FLERR, "fix relax/quasistatic: {} expects {}, got '{}'", key, form, value);
-      return std::strtod(value.c_str(), nullptr);
-    };
-    auto fire_only = [&]() {
-      if (scheme != isopack::RelaxScheme::fire)
-        error->all(FLERR, "fix relax/quasistatic: keyword '{}' is a parameter of the scheme fire, not of {}", key,
-                   arg[3]);
-    };
-    if (key == "contact") {
-      if (utils::strmatch(value, "^v_")) {
-        contact_variable = value.substr(2);
-      } else {
-        contact_time = number("a time > 0 or v_name");
-        if (!(contact_time > 0.0) || !std::isfinite(contact_time))
-          error->all(FLERR, "fix relax/quasistatic: contact expects a time > 0 or v_name, got '{}'", value);
-      }
-    } else if (key == "gate") {
-      if (!utils::strmatch(value, "^v_"))
-        error->all(FLERR, "fix relax/quasistatic: gate expects v_name (an equal-style variable), got '{}'", value);
-      gate_variable = value.substr(2);
-    } else if (key == "dtmax") {
-      fire_only();
-      fire_parameters.dt_max = number("a number >= 1 (times the time step at set-up)");
-      if (!(fire_parameters.dt_max >= 1.0) || !std::isfinite(fire_parameters.dt_max))
-        error->all(FLERR, "fix relax/quasistatic: dtmax expects a number >= 1 (times the time step at set-up), got '{}'",
-                   value);
-    } else if (key == "alpha") {
-      fire_only();
-      fire_parameters.alpha_start = number("a number in (0, 1)");
-      if (!(fire_parameters.alpha_start > 0.0 && fire_parameters.alpha_start < 1.0))
-        error->all(FLERR, "fix relax/quasistatic: alpha expects a number in (0, 1), got '{}'", value);
-    } else if (key == "delay") {
-      fire_only();
-      if (!utils::is_integer(value) || std::stol(value) < 0)
-        error->all(FLERR, "fix relax/quasistatic: delay expects an integer >= 0, got '{}'", value);
-      fire_parameters.delay = std::stol(value);
-    } else {
-      error->all(FLERR, "fix relax/quasistatic: unknown keyword '{}'; {}", key, USAGE);
-    }
-    iarg += 2;
-  }
-  if (scheme == isopack::RelaxScheme::drag && contact_variable.empty() && contact_time == 0.0)
-    error->all(FLERR, "fix relax/quasistatic: drag needs the binary contact duration, its unit of time: "
-                      "add 'contact t_c' (a time > 0) or 'contact v_name'");
-  const std::string problem = isopack::fire_parameters_problem(fire_parameters);
-  if (!problem.empty()) error->all(FLERR, "fix relax/quasistatic: {}", problem);
-
-  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
-    error->all(FLERR, "fix relax/quasistatic needs finite-size spheres with radius, mass, omega and torque "
-                      "(atom_style sphere)");
-
-  vector_flag = 1;
-  size_vector = VECTOR_SIZE;
-  global_freq = 1;
-  extvector = 0;
-  dynamic_group_allow = 0;
-}
 
 // paper adds nothing: the fix is never called during a run, and the run is bit for bit the run without it
 int FixRelaxQuasistatic::setmask()

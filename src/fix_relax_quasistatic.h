@@ -56,6 +56,7 @@ class FixRelaxQuasistatic : public Fix {
   bigint applied_steps;             // steps at which the scheme acted
   bigint fire_stops;                // FIRE's steps with P <= 0 (velocities and spins set to zero)
 
+  class KeywordParser;    // the constructor's arguments (fix_relax_quasistatic_settings.cpp)
   bool gate_open();
   void apply_drag();
   void apply_cundall();

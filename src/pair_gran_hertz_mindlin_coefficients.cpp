@@ -145,7 +145,7 @@ void PairGranHertzMindlin::write_restart(FILE *fp)
 void PairGranHertzMindlin::read_restart(FILE *fp)
 {
   read_restart_settings(fp);
-  allocate();
+  if (!allocated) allocate();    // allocating twice would leak; LAMMPS reads a restart into a new style
   const int me = comm->me;
   for (int i = 1; i <= atom->ntypes; i++) {
     for (int j = i; j <= atom->ntypes; j++) {
