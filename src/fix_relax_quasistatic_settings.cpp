@@ -9,6 +9,7 @@
 #include "error.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -181,8 +182,14 @@ void FixRelaxQuasistatic::KeywordParser::parse_alpha(const std::string &value)
 void FixRelaxQuasistatic::KeywordParser::parse_delay(const std::string &value)
 {
   require_fire();
-  if (!utils::is_integer(value) || std::stol(value) < 0) refuse(value, "an integer >= 0");
-  fix.fire_parameters.delay = std::stol(value);
+  long delay = -1;
+  if (utils::is_integer(value)) {
+    errno = 0;    // a value beyond a long is refused like a negative one, not thrown past LAMMPS
+    delay = std::strtol(value.c_str(), nullptr, 10);
+    if (errno == ERANGE) delay = -1;
+  }
+  if (delay < 0) refuse(value, "an integer >= 0");
+  fix.fire_parameters.delay = delay;
 }
 
 // what only the whole line can tell

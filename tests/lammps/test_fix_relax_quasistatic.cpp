@@ -272,6 +272,7 @@ TEST(RelaxQuasistatic, BadArgumentsAreClearErrors)
       {fix + " fire dtmax 0.5", "dtmax expects a number >= 1"},
       {fix + " fire alpha 2", "alpha expects a number in (0, 1), got '2'"},
       {fix + " fire delay -3", "delay expects an integer >= 0, got '-3'"},
+      {fix + " fire delay 99999999999999999999", "delay expects an integer >= 0, got '99999999999999999999'"},
       {fix + " drag 0.1 contact 1e-6 dtmax 3", "keyword 'dtmax' is a parameter of the scheme fire, not of drag"},
       {fix + " fire gate 1", "gate expects v_name (an equal-style variable), got '1'"},
       {fix + " fire speed 3", "unknown keyword 'speed'"},
