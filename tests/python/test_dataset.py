@@ -13,7 +13,7 @@ import pytest
 from isopack_analysis import AnalysisError, analyse, curves, landmarks, readers
 from isopack_analysis.analyse import analyse_runs, compact_path
 from isopack_analysis.dataset import (JOB_COLUMNS, MODULI_COLUMNS, TABLE_BEGIN, TABLE_END, cycle_complete,
-                                      export, jobs_table, main, run_provenance)
+                                      export, main, run_provenance)
 from isopack_analysis.figures import FORCE_BINS
 from isopack_analysis.readers import read_summary
 from isopack_analysis.report import landmark_lines
