@@ -3,6 +3,8 @@ shrinking / expansion predictions of section III D, and averages over samples.""
 import numpy as np
 from scipy.integrate import trapezoid    # np.trapz is gone in NumPy 2, np.trapezoid not in 1.24
 
+from .metrics import hertz_normal_force
+
 PRESSURE_DIGITS = 4    # pressures equal to this many significant digits are the same level
 
 
@@ -74,8 +76,7 @@ class PairSet:
         distance = self.distance * factor
         overlap = self.contact_distance - distance
         touching = overlap > 0
-        normal = (2.0 / 3.0) * self.plane_modulus * np.sqrt(self.effective_radius[touching]) \
-            * overlap[touching] ** 1.5
+        normal = hertz_normal_force(self.plane_modulus, self.effective_radius[touching], overlap[touching])
         pressure = np.sum(normal * distance[touching]) / (3.0 * self.volume * factor ** 3)
         return 2.0 * np.count_nonzero(touching) / self.grain_count, float(pressure)
 

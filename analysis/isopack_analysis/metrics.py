@@ -4,6 +4,11 @@ import numpy as np
 FORCE_TOLERANCE = 1e-4    # epsilon_F = 1e-4 P a^2: force-carrying contacts have N above it
 
 
+def hertz_normal_force(plane_modulus, effective_radius, overlap):
+    """N = (4/3) E* sqrt(R*) h^(3/2), E* = E~/2 for two grains of one material (eq. 1)."""
+    return (2.0 / 3.0) * plane_modulus * np.sqrt(effective_radius) * overlap ** 1.5
+
+
 def solid_fraction(grains):
     return float(np.sum(4.0 / 3.0 * np.pi * grains.radii ** 3) / grains.volume)
 
