@@ -19,7 +19,7 @@ import numpy as np
 
 from . import AnalysisError
 from .cycles import sample_average
-from .metrics import FORCE_TOLERANCE, hertz_normal_force
+from .metrics import FORCE_TOLERANCE, force_carrying, hertz_normal_force
 from .readers import read_summary, state_paths
 from .state import Grains, Material, load_state
 from .structure import pair_gaps
@@ -60,8 +60,8 @@ def state_contacts(run_dir, row, threshold=FORCE_TOLERANCE):
     grain count; None when the state kept neither dumps nor positions."""
     if any(os.path.isfile(path) for path in state_paths(run_dir, row["state"])):
         grains, contacts = load_state(run_dir, row["state"])
-        carrying = contacts.normal_force > threshold * row["P"] * grains.mean_diameter ** 2
-        return contacts.i[carrying], contacts.j[carrying], grains.count
+        carrying = force_carrying(contacts, threshold * row["P"] * grains.mean_diameter ** 2)
+        return carrying.i, carrying.j, grains.count
     path = os.path.join(run_dir, "states", row["state"] + ".npz")
     if not os.path.isfile(path):
         return None
