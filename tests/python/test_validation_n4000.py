@@ -68,3 +68,20 @@ def test_the_dataset_alone_renders_table_one_and_the_cycle_landmarks(dataset, tm
         if left_out:
             (landmark,) = [line for line in text.splitlines() if line.startswith(f"  {series:6} {len(assembled):>2} ")]
             assert landmark.endswith(f"(+{left_out} not equilibrated, left out)")
+
+
+def test_the_paired_d_cycle_agrees_across_time_steps():
+    # doc/validation.md, "Whole D jobs at the paper's size": D-1's state cycled at dtfrac 0.05
+    # (validation/sweeps/pair-D4000-dt05) against its own cycle at 0.15 in validation/n4000-dt15
+    paired = {row["state"]: row for row in readers.read_summary(os.path.join(ROOT, "validation", "sweeps",
+                                                                            "pair-D4000-dt05"))}
+    default = {row["state"]: row for row in dataset_rows(DATASETS[1]) if row["state"].startswith("D-1-")}
+    cycle = [state for state in default if not state.endswith("-00-assemble")]
+    assert sorted(cycle) == sorted(state for state in paired if not state.endswith("-00-assemble"))
+    for state in cycle:
+        assert paired[state]["equilibrated"] == 1.0
+        assert abs(paired[state]["phi"] - default[state]["phi"]) < 1.5e-4, state
+        assert abs(paired[state]["zstar"] - default[state]["zstar"]) < 0.025, state
+        assert abs(paired[state]["x0"] - default[state]["x0"]) < 0.007, state
+    steps = sum(default[state]["steps"] for state in cycle) / sum(paired[state]["steps"] for state in cycle)
+    assert steps == pytest.approx(681154 / 1868690)
