@@ -16,6 +16,7 @@
 #include "fix_press_quasistatic.h"
 #include "fix_relax_quasistatic.h"
 #include "pair_gran_hertz_mindlin.h"
+#include "state_files.h"
 
 #include <vector>
 
@@ -46,9 +47,9 @@ template <typename Base, typename Style> Base *create_pair(LAMMPS *lmp)
   return new Style(lmp);
 }
 
-Command *create_command(LAMMPS *lmp)
+template <typename Style> Command *create_command(LAMMPS *lmp)
 {
-  return new CheckVariables(lmp);
+  return new Style(lmp);
 }
 
 std::vector<StyleEntry> isopack_styles()
@@ -69,7 +70,9 @@ std::vector<StyleEntry> isopack_styles()
       {"fix", "relax/quasistatic", "relaxation schemes for the grains' motion relative to the cell: paper, drag, fire, cundall",
        (void *) &create_style<Fix, FixRelaxQuasistatic>},
       {"command", "check_variables", "checks the -var variables of a deck against lammps-inputs/variables.tsv",
-       (void *) &create_command},
+       (void *) &create_command<CheckVariables>},
+      {"command", "state_files", "writes a state's manifest and row whole, and checks a state before it is resumed",
+       (void *) &create_command<StateFiles>},
   };
 }
 

@@ -2,9 +2,14 @@
 when its row file is, so the table never holds a torn or repeated row."""
 import os
 import re
+import sys
+
+from . import AnalysisError
 
 SUMMARY_COLUMNS = ("series sample leg P kappa phi z zstar x0 Z2 M1 M2 wtilde meanN steps wall_s equilibrated "
-                   "state Z53 Z53t sliding P_eq7 E nu mu diameter density broken_steps").split()
+                   "state Z53 Z53t sliding P_eq7 E nu mu diameter density broken_steps start_equilibrated").split()
+# rows written before the last columns existed (broken_steps, then start_equilibrated) read as nan there
+LEGACY_WIDTHS = (len(SUMMARY_COLUMNS) - 2, len(SUMMARY_COLUMNS) - 1)
 
 STEM = re.compile(r"^(?P<series>.+)-(?P<sample>\d+)-(?P<index>\d+)-(?P<leg>assemble|up|down)$")
 
@@ -27,8 +32,22 @@ def stem_key(stem):
     return (match["series"], int(match["sample"]), int(match["index"]))
 
 
+def row_problem(text, fields, width):
+    """What makes a row file's text not a whole row of `width` fields, or None."""
+    if not text.endswith("\n") or text.count("\n") != 1:
+        return "does not hold one whole line (torn)"
+    if len(fields) != width:
+        return f"has {len(fields)} fields, expected {width} (torn)"
+    return None
+
+
+def warn_torn(path, problem):
+    """A row that is not read: said once, with its file (the deck recomputes its state when it resumes)."""
+    print(f"isopack: {path} {problem}: not read; its state is recomputed when the run resumes", file=sys.stderr)
+
+
 def _row_files(run_dir, of_a_path):
-    """(stem, text) of every states/*.row file of a stress path's state (of_a_path) or of an isotropic one."""
+    """(path, text) of every states/*.row file of a stress path's state (of_a_path) or of an isotropic one."""
     states = os.path.join(run_dir, "states")
     if not os.path.isdir(states):
         return []
@@ -37,20 +56,23 @@ def _row_files(run_dir, of_a_path):
         stem = name[:-len(".row")]
         if not name.endswith(".row") or bool(PATH_STEM.match(stem)) != of_a_path:
             continue
-        with open(os.path.join(states, name)) as handle:
-            found.append((stem, handle.read()))
+        path = os.path.join(states, name)
+        with open(path, errors="replace") as handle:
+            found.append((path, handle.read()))
     return found
 
 
 def read_rows(run_dir):
     """Complete rows of states/*.row of the isotropic states, in order (series, sample, state index)."""
     rows = []
-    for _, text in _row_files(run_dir, of_a_path=False):
+    for path, text in _row_files(run_dir, of_a_path=False):
         fields = text.rstrip("\n").split("\t")
-        if text.endswith("\n") and len(fields) == len(SUMMARY_COLUMNS) - 1:
-            fields.append("nan")    # written before the column broken_steps existed
-        if not text.endswith("\n") or len(fields) != len(SUMMARY_COLUMNS):
-            continue    # a row being written: its state is not complete
+        if text.endswith("\n") and len(fields) in LEGACY_WIDTHS:
+            fields += ["nan"] * (len(SUMMARY_COLUMNS) - len(fields))
+        problem = row_problem(text, fields, len(SUMMARY_COLUMNS))
+        if problem:
+            warn_torn(path, problem)
+            continue
         rows.append(fields)
     state_column = SUMMARY_COLUMNS.index("state")
     rows.sort(key=lambda fields: stem_key(fields[state_column]))
@@ -60,11 +82,19 @@ def read_rows(run_dir):
 def _write_table(path, columns, rows):
     """A header and the rows, written aside and renamed (atomic); returns the number of rows."""
     temporary = path + ".tmp"
-    with open(temporary, "w") as handle:
-        handle.write("\t".join(columns) + "\n")
-        for fields in rows:
-            handle.write("\t".join(fields) + "\n")
-    os.replace(temporary, path)
+    try:
+        with open(temporary, "w") as handle:
+            handle.write("\t".join(columns) + "\n")
+            for fields in rows:
+                handle.write("\t".join(fields) + "\n")
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(temporary, path)
+    except OSError as error:
+        if os.path.exists(temporary):
+            os.remove(temporary)
+        raise AnalysisError(f"{path}: cannot be written ({error.strerror}); the rows are whole in "
+                            f"{os.path.join(os.path.dirname(path), 'states')}/*.row") from None
     return len(rows)
 
 
@@ -77,11 +107,14 @@ def rebuild_summary(run_dir):
 def read_path_rows(run_dir):
     """Complete rows of the stress paths' states/*.row files, in order (series, sample, path, index)."""
     rows = []
-    for stem, text in _row_files(run_dir, of_a_path=True):
-        match = PATH_STEM.match(stem)
+    for path, text in _row_files(run_dir, of_a_path=True):
+        match = PATH_STEM.match(os.path.basename(path)[:-len(".row")])
         fields = text.rstrip("\n").split("\t")
-        if text.endswith("\n") and len(fields) == len(PATHS_COLUMNS):
-            rows.append(((match["series"], int(match["sample"]), match["path"], int(match["index"])), fields))
+        problem = row_problem(text, fields, len(PATHS_COLUMNS))
+        if problem:
+            warn_torn(path, problem)
+            continue
+        rows.append(((match["series"], int(match["sample"]), match["path"], int(match["index"])), fields))
     return [fields for _, fields in sorted(rows)]
 
 

@@ -20,7 +20,8 @@ const char *const ISOPACK_STYLES[][2] = {{"pair", "gran/hertz/mindlin"},
                                          {"compute", "contact/fabric"},
                                          {"compute", "contact/local"},
                                          {"compute", "structure/factor"},
-                                         {"command", "check_variables"}};
+                                         {"command", "check_variables"},
+                                         {"command", "state_files"}};
 
 void expect_all_styles(LammpsSession &session)
 {
