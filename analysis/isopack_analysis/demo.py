@@ -51,6 +51,10 @@ def demo_jobs(series, n, pmax):
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     args = parse(argv)
+    return drivers.guarded("demo", lambda: run(args, argv))
+
+
+def run(args, argv):
     jobs = demo_jobs(args.series, args.n, args.pmax)
     common = dict(args.var)
     common.setdefault("thermo_every", 20000)
@@ -58,20 +62,20 @@ def main(argv=None):
         set_path(jobs, args.path)
         for name, value in DEMO_PATH.get(args.path, {}).items():
             common.setdefault(name, value)
-    # a run directory that holds another run (other beads, series parameters, code) stops here
-    if drivers.refused("demo", args.out, jobs, common, args.allow_changed_code, "./isopack demo"):
-        return 2
-    what = f"the {args.path} path" if args.path else f"cycle to {args.pmax:.3g} Pa and back"
-    print(f"demo: series {' '.join(args.series)}, {args.n} beads, 1 sample each, {what}, {args.jobs} at once, "
-          f"into {args.out}")
-    print("demo: each line gives the state being reached and how far it is from equilibrium (tolerances: "
-          "stress 1e-4, force 1e-4, energy 1e-7); it resumes where it stopped if run again")
-    os.makedirs(args.out, exist_ok=True)
-    progress = Progress(quiet_thermo=args.quiet)
-    failures = runner.run_jobs(jobs, args.out, args.jobs, progress, common=common,
-                               command=drivers.command_line("demo", argv), allow_changed_code=args.allow_changed_code)
-    return drivers.finish("demo", args.out, failures, analyse=True)
-
+    command = drivers.command_line("demo", argv)
+    with drivers.run_directory("demo", args.out, command):
+        # a run directory that holds another run (other beads, series parameters, code) stops here
+        if drivers.refused("demo", args.out, jobs, common, args.allow_changed_code, "./isopack demo"):
+            return 2
+        what = f"the {args.path} path" if args.path else f"cycle to {args.pmax:.3g} Pa and back"
+        print(f"demo: series {' '.join(args.series)}, {args.n} beads, 1 sample each, {what}, {args.jobs} at once, "
+              f"into {args.out}")
+        print("demo: each line gives the state being reached and how far it is from equilibrium (tolerances: "
+              "stress 1e-4, force 1e-4, energy 1e-7); it resumes where it stopped if run again")
+        progress = Progress(quiet_thermo=args.quiet)
+        failures = runner.run_jobs(jobs, args.out, args.jobs, progress, common=common, command=command,
+                                   allow_changed_code=args.allow_changed_code)
+        return drivers.finish("demo", args.out, failures, analyse=True)
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -6,6 +6,11 @@ from dataclasses import dataclass, field
 
 from .reference import TABLE_I
 
+# The fewest beads of a job: with fewer, the periodic cell is less than two diameters across at
+# jamming (n pi a^3 / 6 / 0.64 < (2 a)^3), where a bead touches its own images and the assembly never
+# reaches equilibrium. lammps-inputs/variables.tsv says the same (n, integer>=10).
+MIN_BEADS = 10
+
 
 @dataclass
 class Job:

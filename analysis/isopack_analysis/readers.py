@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import AnalysisError
+from . import AnalysisError, statefiles
 
 SUMMARY_REQUIRED = ["series", "sample", "leg", "P", "state", "E", "nu"]
 SUMMARY_TEXT_COLUMNS = {"series", "leg", "state"}
@@ -42,20 +42,27 @@ def read_summary(run_dir, allow_empty=False):
     path = os.path.join(run_dir, "summary.tsv")
     if not os.path.isfile(path):
         raise AnalysisError(f"{path}: file missing (is '{run_dir}' a run directory?)")
-    with open(path, newline="") as handle:
-        reader = csv.DictReader(handle, delimiter="\t")
-        header = reader.fieldnames or []
-        missing = [name for name in SUMMARY_REQUIRED if name not in header]
-        if missing:
-            raise AnalysisError(f"{path}: column '{missing[0]}' missing (has: {' '.join(header)})")
-        rows = [_typed_row(row, path, number) for number, row in enumerate(reader, start=2)]
+    with open(path, newline="", errors="replace") as handle:
+        text = handle.read()
+    if text and not text.endswith("\n"):
+        raise AnalysisError(f"{path}: its last line does not end in a newline (torn); rebuild the table from the "
+                            f"row files: isopack-analysis summary {run_dir}")
+    reader = csv.DictReader(text.splitlines(), delimiter="\t")
+    header = reader.fieldnames or []
+    missing = [name for name in SUMMARY_REQUIRED if name not in header]
+    if missing:
+        raise AnalysisError(f"{path}: column '{missing[0]}' missing (has: {' '.join(header)})")
+    rows = [_typed_row(row, path, number, len(header)) for number, row in enumerate(reader, start=2)]
     if not rows and not allow_empty:
         raise AnalysisError(f"{path}: no rows")
     return rows
 
 
-def _typed_row(row, path, line_number):
+def _typed_row(row, path, line_number, width):
     typed = {}
+    if None in row.values():
+        found = sum(value is not None for value in row.values())
+        raise AnalysisError(f"{path}:{line_number}: {found} fields, the header has {width} (torn or garbage line)")
     for name, text in row.items():
         if name is None:
             raise AnalysisError(f"{path}:{line_number}: more fields than header columns")
@@ -67,6 +74,8 @@ def _typed_row(row, path, line_number):
             typed[name] = float(text) if text not in ("", "nan", "NA") else float("nan")
         except ValueError:
             raise AnalysisError(f"{path}:{line_number}: column '{name}' holds '{text}', expected a number")
+    if not float(typed["sample"]).is_integer():
+        raise AnalysisError(f"{path}:{line_number}: column 'sample' holds '{row['sample']}', expected an integer")
     typed["sample"] = int(typed["sample"])
     return typed
 
@@ -76,8 +85,11 @@ def read_dump(path, required=(), tilted=False):
     A triclinic box ('BOX BOUNDS xy xz yz pp pp pp', a sheared cell) is refused unless `tilted`."""
     if not os.path.isfile(path):
         raise AnalysisError(f"{path}: file missing")
-    with open(path) as handle:
-        lines = handle.read().splitlines()
+    with open(path, errors="replace") as handle:
+        text = handle.read()
+    if text and not text.endswith("\n"):
+        raise AnalysisError(f"{path}: does not end in a newline (torn): not read")
+    lines = text.splitlines()
     starts = [k for k, line in enumerate(lines) if line.startswith("ITEM: TIMESTEP")]
     if not starts:
         raise AnalysisError(f"{path}: not a LAMMPS text dump (no 'ITEM: TIMESTEP')")
@@ -165,5 +177,10 @@ def state_paths(run_dir, state):
 
 
 def read_state(run_dir, state):
+    """The grain and contact dumps of a state, each checked against the state's manifest first."""
     grains_path, contacts_path = state_paths(run_dir, state)
+    for suffix in ("grains", "contacts"):
+        problem = statefiles.file_problem(os.path.join(run_dir, "states", state), suffix)
+        if problem:
+            raise AnalysisError(f"{problem}: not read; the state is recomputed when the run resumes")
     return (read_dump(grains_path, GRAIN_REQUIRED), read_dump(contacts_path, CONTACT_REQUIRED))

@@ -13,8 +13,8 @@ import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 
-from . import deckvars, runrecord
-from .jobs import job_decks
+from . import deckvars, runlock, runrecord
+from .jobs import MIN_BEADS, job_decks
 from .launch import RunError, run_deck, snapshot_decks
 from .summary import rebuild_paths, rebuild_summary
 
@@ -106,8 +106,9 @@ def job_problems(jobs, common=None):
     # given to A0's cycle): it must be known to one of them; a job's own, to one of its decks
     add_variables(common or {}, sorted({deck for job in jobs for deck in job_decks(job)}))
     for job in jobs:
-        if job.n < 2:
-            add(f"n = {job.n}: a packing needs at least 2 beads (--n)")
+        if job.n < MIN_BEADS:
+            add(f"n = {job.n}: a packing needs at least {MIN_BEADS} beads, else its periodic cell is less than two "
+                "diameters across (--n)")
         if job.cycle and not (math.isfinite(job.pmax) and job.pmax >= job.pressure):
             add(f"{job.series}: the top of the cycle {job.pmax:g} Pa must be at least the pressure of its start "
                 f"state, {job.pressure:g} Pa (--pmax)")
@@ -118,10 +119,16 @@ def job_problems(jobs, common=None):
 def run_jobs(jobs, run_dir, workers, progress, ranks=1, common=None, command=None, allow_changed_code=False):
     """Runs the jobs, `workers` at a time, each after those it depends on; returns the failures.
     Nothing runs (every job fails with the reason) if a deck variable is wrong or if run_dir holds
-    another run (runrecord); otherwise the run is recorded in run_dir/run.json first."""
+    another run (runrecord); otherwise the run is recorded in run_dir/run.json first. run_dir's lock
+    (runlock) is held throughout: another driver there raises AnalysisError naming this one."""
     problems = job_problems(jobs, common)
     if problems:
         return {job.name: "not run: " + "; ".join(problems) for job in jobs}
+    with runlock.held(run_dir, command):
+        return _run_locked(jobs, run_dir, workers, progress, ranks, common, command, allow_changed_code)
+
+
+def _run_locked(jobs, run_dir, workers, progress, ranks, common, command, allow_changed_code):
     problems = runrecord.check(run_dir, jobs, common, allow_changed_code)
     if problems:
         return {job.name: "not run: " + runrecord.refusal(run_dir, problems) for job in jobs}

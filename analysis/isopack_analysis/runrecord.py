@@ -22,7 +22,7 @@ import os
 import subprocess
 import time
 
-from . import deckvars
+from . import AnalysisError, deckvars
 from .jobs import cycle_pressures
 from .paths import deck_dir, git_commit, root_dir
 from .summary import SUMMARY_COLUMNS, read_rows
@@ -42,8 +42,12 @@ def load(run_dir):
     path = record_path(run_dir)
     if not os.path.exists(path):
         return None
-    with open(path) as handle:
-        return json.load(handle)
+    try:
+        with open(path) as handle:
+            return json.load(handle)
+    except ValueError as error:
+        raise AnalysisError(f"{path}: not a whole run record ({error}); it is what lets a driver resume this "
+                            "directory: restore it, or start afresh in another --out") from None
 
 
 # ---------------------------------------------------------------- what a job is
@@ -286,10 +290,17 @@ def write(run_dir, jobs, common=None, command=None):
                               "command": command or "", "jobs": [job.name for job in jobs]})
     os.makedirs(run_dir, exist_ok=True)
     temporary = record_path(run_dir) + ".tmp"
-    with open(temporary, "w") as handle:
-        json.dump(record, handle, indent=1, sort_keys=True)
-        handle.write("\n")
-    os.replace(temporary, record_path(run_dir))
+    try:
+        with open(temporary, "w") as handle:
+            json.dump(record, handle, indent=1, sort_keys=True)
+            handle.write("\n")
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(temporary, record_path(run_dir))
+    except OSError as error:
+        if os.path.exists(temporary):
+            os.remove(temporary)
+        raise AnalysisError(f"{record_path(run_dir)}: cannot be written ({error.strerror}); nothing was run") from None
 
 
 def refusal(run_dir, problems, driver="the driver"):

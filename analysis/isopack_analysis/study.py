@@ -67,6 +67,10 @@ def study_jobs(series_names, samples, n, pmax=None):
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     args = parse(argv)
+    return drivers.guarded("study", lambda: run(args, argv))
+
+
+def run(args, argv):
     jobs = study_jobs(args.series, args.samples, args.n, args.pmax)
     if args.path:
         set_path(jobs, args.path, args.path_p)
@@ -81,23 +85,24 @@ def main(argv=None):
               f"{args.out}/states", file=sys.stderr)
     common = dict(args.var)
     common.setdefault("thermo_every", 50000)
-    # a wrong value, or a run directory that holds another run, stops here: nothing is written
-    if drivers.refused("study", args.out, jobs, common, args.allow_changed_code, "./isopack study"):
-        return 2
-    if args.dry_run:
-        for job in jobs:
-            deps = runner.dependencies(job, jobs)
-            then = f"{job.path} at P {job.path_stress:.3g}" if job.path else f"Pmax {job.pmax:.3g}"
-            print(f"{job.name}: protocol {job.protocol}, n {job.n}, seed {job.seed}, mu {job.mu}, {then}"
-                  + (f", starts from {job.source}-{job.sample}" if job.source else "")
-                  + (f", after {' '.join(deps)}" if deps else ""))
-        return 0
-    print(f"study: {len(jobs)} jobs ({' '.join(args.series)} x {args.samples} samples of {args.n} beads), "
-          f"{args.jobs} at once on {args.ranks} rank(s) each, into {args.out}")
-    os.makedirs(args.out, exist_ok=True)
-    failures = runner.run_jobs(jobs, args.out, args.jobs, Progress(quiet_thermo=args.quiet), args.ranks,
-                               common, command=drivers.command_line("study", argv), allow_changed_code=args.allow_changed_code)
-    return drivers.finish("study", args.out, failures)
+    command = drivers.command_line("study", argv)
+    with drivers.run_directory("study", args.out, command):
+        # a wrong value, or a run directory that holds another run, stops here: nothing is written
+        if drivers.refused("study", args.out, jobs, common, args.allow_changed_code, "./isopack study"):
+            return 2
+        if args.dry_run:
+            for job in jobs:
+                deps = runner.dependencies(job, jobs)
+                then = f"{job.path} at P {job.path_stress:.3g}" if job.path else f"Pmax {job.pmax:.3g}"
+                print(f"{job.name}: protocol {job.protocol}, n {job.n}, seed {job.seed}, mu {job.mu}, {then}"
+                      + (f", starts from {job.source}-{job.sample}" if job.source else "")
+                      + (f", after {' '.join(deps)}" if deps else ""))
+            return 0
+        print(f"study: {len(jobs)} jobs ({' '.join(args.series)} x {args.samples} samples of {args.n} beads), "
+              f"{args.jobs} at once on {args.ranks} rank(s) each, into {args.out}")
+        failures = runner.run_jobs(jobs, args.out, args.jobs, Progress(quiet_thermo=args.quiet), args.ranks,
+                                   common, command=command, allow_changed_code=args.allow_changed_code)
+        return drivers.finish("study", args.out, failures)
 
 
 if __name__ == "__main__":

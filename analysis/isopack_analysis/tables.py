@@ -77,8 +77,7 @@ def _number(value):
 
 
 def write_states(analysis, out_dir):
-    """states.csv in out_dir; and B, G, BV, GV into the summary.tsv of each analysed run made by the decks
-    (write_moduli_summary)."""
+    """states.csv in out_dir, and out_dir/summary.tsv: the runs' rows with B, G, BV, GV (write_moduli_summary)."""
     path = os.path.join(out_dir, "states.csv")
     with open(path, "w", newline="") as out:
         writer = csv.writer(out)
@@ -88,34 +87,32 @@ def write_states(analysis, out_dir):
             writer.writerow([s.run_dir, s.row["series"], s.row["sample"], s.row["leg"], s.row["state"]]
                             + [_number(s.value(c)) for c in STATE_COLUMNS]
                             + [_number(s.row.get(c, float("nan"))) for c in SUMMARY_COMPARED])
-    write_moduli_summary(analysis)
+    return [path] + write_moduli_summary(analysis, out_dir)
+
+
+def write_moduli_summary(analysis, out_dir):
+    """out_dir/summary.tsv: the analysed runs' summary rows, with the columns B, G, BV, GV (Pa) after the
+    others (doc/moduli.md) and, when runs are pooled, the run directory first. The runs' own files are
+    never written by the analysis. Returns the paths written."""
+    runs = list(dict.fromkeys(state.run_dir for state in analysis.states))
+    header = ["run"] if len(runs) > 1 else []
+    for state in analysis.states:
+        header += [name for name in state.row if name not in header and name not in MODULI_COLUMNS]
+    header += list(MODULI_COLUMNS)
+    rows = []
+    for state in analysis.states:
+        row = {name: _summary_text(value) for name, value in state.row.items()}
+        row.update(moduli_columns(state.metrics))
+        if len(runs) > 1:
+            row["run"] = state.run_dir
+        rows.append(row)
+    path = os.path.join(out_dir, "summary.tsv")
+    write_table(path, header, rows)
     return [path]
 
 
-def write_moduli_summary(analysis):
-    """Adds (or replaces) the columns B, G, BV, GV in the summary.tsv of every analysed run directory made
-    by the decks, one whose summary.tsv the drivers rebuild from its states/*.row files (doc/moduli.md):
-    there the row files are the record, summary.tsv a table made from them. A reference dataset or a
-    hand-made run (no row files) is not written; `isopack_analysis.dataset export` puts the columns into a
-    dataset's summary.tsv. Returns the paths written."""
-    written = []
-    for run_dir in dict.fromkeys(state.run_dir for state in analysis.states):
-        if not _made_by_the_decks(run_dir):
-            continue
-        values = {s.row["state"]: moduli_columns(s.metrics) for s in analysis.states if s.run_dir == run_dir}
-        path = os.path.join(run_dir, "summary.tsv")
-        header, rows = read_table(path)    # read again now: a row a deck appended meanwhile is kept
-        header += [name for name in MODULI_COLUMNS if name not in header]
-        for row in rows:
-            row.update(values.get(row.get("state"), {}))
-        write_table(path, header, rows)
-        written.append(path)
-    return written
-
-
-def _made_by_the_decks(run_dir):
-    states = os.path.join(run_dir, "states")
-    return os.path.isdir(states) and any(name.endswith(".row") for name in os.listdir(states))
+def _summary_text(value):
+    return value if isinstance(value, str) else f"{value:.10g}"
 
 
 def checks(analysis):

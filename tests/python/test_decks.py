@@ -198,7 +198,12 @@ def test_unconverged_state_is_recorded_as_such(assembled, tmp_path):
     ("cycle.lmp", {"series": "A", "P0": 1e4, "start": "STATE", "relax_when": "jammed"},
      "cycle.lmp: relax_when must be one of always, stress, auto (got 'jammed')"),
     ("cycle.lmp", {"series": "A", "P0": 1e4, "start": "STATE", "relax": "fire", "relax_dtmax": 2},
-     "relax_dtmax x dtfrac must be <= 0.2 with relax fire (got relax_dtmax 2, dtfrac 0.15)"),
+     "the stability limit of the damped contact: dtfrac (times relax_dtmax with relax fire) = 0.3 must be <= 0.2 "
+     "with zeta = 0.7"),
+    # zeta 3 ended in "Lost atoms" before the limit took the damping into account (issue 27)
+    ("cycle.lmp", {"series": "A", "P0": 1e4, "start": "STATE", "zeta": 3},
+     "dtfrac (times relax_dtmax with relax fire) = 0.15 must be <= 0.0623 with zeta = 3"),
+    ("assemble.lmp", {"protocol": "A", "n": 3}, "assemble.lmp: n must be an integer >= 10 (got '3')"),
 ])
 def test_wrong_variables_stop_with_a_message(assembled, tmp_path, deck_name, variables, message):
     variables = dict(variables, dir=str(tmp_path))

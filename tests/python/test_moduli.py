@@ -293,12 +293,13 @@ def deck_run(tmp_path, fixture_run):
     return str(run)
 
 
-def test_the_analysis_writes_the_moduli_into_the_summary_of_a_deck_run(tmp_path, fixture_run):
+def test_the_analysis_writes_the_moduli_into_its_own_summary_and_never_into_the_run(tmp_path, fixture_run):
     from isopack_analysis.cli import main
     run = deck_run(tmp_path, fixture_run)
-    before = (tmp_path / "run" / "summary.tsv").read_text()
+    before = {name: (tmp_path / "run" / name).read_bytes() for name in ("summary.tsv",)}
+    states_before = sorted(os.listdir(tmp_path / "run" / "states"))
     assert main([run, "--out", str(tmp_path / "out"), "--only", "fig14_moduli_pressure"]) == 0
-    summary = read_summary(run)
+    summary = read_summary(str(tmp_path / "out"))
     with open(tmp_path / "out" / "states.csv", newline="") as handle:
         states = {row["state"]: row for row in csv.DictReader(handle)}
     assert len(summary) == len(states) == 15
@@ -307,10 +308,8 @@ def test_the_analysis_writes_the_moduli_into_the_summary_of_a_deck_run(tmp_path,
             assert row[name] == pytest.approx(float(states[row["state"]][name]), rel=1e-7)    # 8 digits there
         assert 0 < row["G"] < row["GV"] and 0 < row["B"] <= row["BV"]
         assert row["phi"] == pytest.approx(float(states[row["state"]]["summary_phi"]))    # the rest as written
-    assert (tmp_path / "run" / "summary.tsv").read_text().startswith(before.splitlines()[0] + "\tB\tG\tBV\tGV\n")
-    # a second analysis replaces the columns, it does not add them again
-    assert main([run, "--out", str(tmp_path / "out"), "--only", "fig14_moduli_pressure"]) == 0
-    assert (tmp_path / "run" / "summary.tsv").read_text().splitlines()[0].count("\tB\t") == 1
+    assert {name: (tmp_path / "run" / name).read_bytes() for name in before} == before
+    assert sorted(os.listdir(tmp_path / "run" / "states")) == states_before
 
 
 def test_the_analysis_does_not_write_a_summary_that_is_the_record(analysed_fixture, fixture_run):

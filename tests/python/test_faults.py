@@ -1,0 +1,131 @@
+"""Faults while a run writes its states (issue 27): a disk that fills at each successive write of a
+cycle's files, torn and corrupt state files, a missing middle state. After the fault, a resumed
+run must end with the rows of an uninterrupted one, nothing torn read or kept.
+
+The full disk is a tmpfs of the size at which the write fails (root and mount needed; the test is
+skipped otherwise). tmpfs counts whole pages, so the size for write i is one page less than the
+pages the uninterrupted run holds once write i is done."""
+import os
+import shutil
+import subprocess
+import uuid
+
+import pytest
+
+from deck_run import CYCLE, LMP, QUICK, deck
+from isopack_analysis import summary
+
+PAGE = 4096
+START = "A-1-00-assemble"
+SERIES = "F"    # the cycle records its start state under its own name: state 0 is written too
+
+
+def cycle(run_dir, log, **extra):
+    variables = dict(QUICK, **CYCLE, series=SERIES, sample=1, dir=run_dir, start=os.path.join(run_dir, "..", "start",
+                     START + ".restart"), summary=os.path.join(run_dir, "summary.tsv"), **extra)
+    return deck("cycle.lmp", log, **variables)
+
+
+def pages(directory):
+    total = 0
+    for folder, _, names in os.walk(directory):
+        total += sum(-(-os.path.getsize(os.path.join(folder, name)) // PAGE) for name in names)
+    return total
+
+
+def comparable(rows):
+    """The rows without their wall-clock column."""
+    wall = summary.SUMMARY_COLUMNS.index("wall_s")
+    return [fields[:wall] + fields[wall + 1:] for fields in rows]
+
+
+class Tmpfs:
+    def __init__(self, path):
+        self.path = path
+        os.makedirs(path, exist_ok=True)
+        self.mounted = False
+
+    def mount(self, kib):
+        options = f"size={kib}k"
+        if self.mounted:
+            options = "remount," + options
+        result = subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", self.path], capture_output=True,
+                                text=True)
+        if result.returncode != 0:
+            pytest.skip(f"cannot mount a tmpfs ({result.stderr.strip()}): the full-disk test needs root")
+        self.mounted = True
+
+    def unmount(self):
+        if self.mounted:
+            subprocess.run(["umount", self.path], check=True)
+            self.mounted = False
+
+
+@pytest.fixture(scope="module")
+def cycle_reference(assembled, tmp_path_factory):
+    """The uninterrupted cycle's rows, and the pages its run directory holds after each of its writes
+    (state by state: restart, grains, contacts, manifest, row, summary), measured on tmpfs."""
+    if not LMP:
+        pytest.skip("ISOPACK_LMP is not set: run through ./isopack test")
+    if os.geteuid() != 0 or not shutil.which("mount"):
+        pytest.skip("the full-disk test mounts a tmpfs: it needs root")
+    base = str(tmp_path_factory.mktemp("faults"))
+    os.makedirs(os.path.join(base, "start"))
+    for suffix in (".restart", ".row", ".check", ".grains", ".contacts"):
+        if os.path.exists(os.path.join(assembled, "states", START + suffix)):
+            shutil.copy(os.path.join(assembled, "states", START + suffix), os.path.join(base, "start"))
+    disk = Tmpfs(os.path.join(base, "run"))
+    disk.mount(64 * 1024)
+    try:
+        status, output = cycle(disk.path, os.path.join(base, "reference.log"))
+        assert status == 0, output
+        rows = summary.read_rows(disk.path)
+        states = sorted(os.listdir(os.path.join(disk.path, "states")))
+        usage = []
+        for row in rows:
+            stem = row[summary.SUMMARY_COLUMNS.index("state")]
+            for suffix in (".restart", ".grains", ".contacts", ".check", ".row"):
+                size = os.path.getsize(os.path.join(disk.path, "states", stem + suffix))
+                usage.append((stem + suffix, -(-size // PAGE)))
+        total = pages(disk.path)
+    finally:
+        disk.unmount()
+    return {"base": base, "rows": rows, "usage": usage, "pages": total, "states": states}
+
+
+def fill_points(reference):
+    """(file, tmpfs size in KiB) at which each write fails: one page short of what the run holds once
+    the file is written (summary.tsv's one page counted from the first row, whose append is a write too)."""
+    points, held, summary_pages = [], 0, 0
+    for name, count in reference["usage"]:
+        points.append((name, (held + summary_pages + count - 1) * PAGE // 1024))
+        held += count
+        if name.endswith(".row") and not summary_pages:
+            points.append(("summary.tsv", (held + summary_pages) * PAGE // 1024))
+            summary_pages = 1
+    return points
+
+
+@pytest.mark.parametrize("which", range(16))
+def test_a_disk_full_at_each_write_resumes_to_the_uninterrupted_rows(cycle_reference, which):
+    reference = cycle_reference
+    points = fill_points(reference)
+    name, kib = points[which]
+    disk = Tmpfs(os.path.join(reference["base"], "fault-" + uuid.uuid4().hex[:8]))
+    disk.mount(kib)
+    try:
+        status, output = cycle(disk.path, os.path.join(reference["base"], f"fault-{which}.log"))
+        # the disk filled while this file was written: LAMMPS stopped with an error (a restart's last
+        # buffer is lost silently by LAMMPS's write_restart: the next dump's write then fails)
+        errors = [line for line in output.splitlines() if line.startswith("ERROR")]
+        assert status != 0 and errors and "No space left on device" in errors[-1], output[-2000:]
+        if name.endswith((".check", ".row", ".tsv")):    # IsoPack's own writes name their file
+            assert name.split(".")[-1] in errors[-1] and disk.path in errors[-1], errors
+        assert not [n for n in os.listdir(os.path.join(disk.path, "states")) if n.endswith(".tmp")]
+        disk.mount(64 * 1024)
+        status, output = cycle(disk.path, os.path.join(reference["base"], f"resumed-{which}.log"))
+        assert status == 0, output[-3000:]
+        assert comparable(summary.read_rows(disk.path)) == comparable(reference["rows"])
+        assert sorted(os.listdir(os.path.join(disk.path, "states"))) == reference["states"]
+    finally:
+        disk.unmount()
