@@ -22,15 +22,22 @@ using namespace LAMMPS_NS;
 namespace {
 
 const char *const USAGE = "expected 'state_files commit STEM ROW [fields N] [append TABLE HEADER]', "
-                          "'state_files check STEM VARIABLE [fields N]', 'state_files verify FILE' or "
+                          "'state_files check STEM VARIABLE [fields N] [files yes|no]', 'state_files verify FILE' or "
                           "'state_files field FILE NAME VARIABLE columns HEADER [missing VALUE]'";
 
 // The optional keywords after the fixed arguments; a message naming the bad one, or empty.
 std::string optional_keywords(int narg, char **arg, int first, bool may_append, size_t &fields, std::string &table,
-                              std::string &header)
+                              std::string &header, bool *files = nullptr)
 {
   for (int i = first; i < narg;) {
     const std::string keyword = arg[i];
+    if (keyword == "files" && files && i + 1 < narg) {
+      const std::string value = arg[i + 1];
+      if (value != "yes" && value != "no") return "files: expected yes or no, got '" + value + "'";
+      *files = value == "yes";
+      i += 2;
+      continue;
+    }
     if (keyword == "fields" && i + 1 < narg) {
       char *end = nullptr;
       const long value = std::strtol(arg[i + 1], &end, 10);
@@ -133,14 +140,15 @@ std::string StateFiles::check(int narg, char **arg, bool &complete)
   const std::string stem = arg[1];
   size_t fields = 0;
   std::string table, header;
-  const std::string bad = optional_keywords(narg, arg, 3, false, fields, table, header);
+  bool files = true;
+  const std::string bad = optional_keywords(narg, arg, 3, false, fields, table, header, &files);
   if (!bad.empty()) return "state_files check: " + bad;
   if (comm->me != 0) return "";
   const std::string row = stem + ".row";
   struct stat existing {};
   if (stat(row.c_str(), &existing) != 0) return "";
   std::string problem = isopack::row_problem(row, fields);
-  if (problem.empty()) problem = isopack::state_problem(stem);
+  if (problem.empty() && files) problem = isopack::state_problem(stem);
   complete = problem.empty();
   if (complete) return "";
   if (std::rename(row.c_str(), (row + ".torn").c_str()) != 0)

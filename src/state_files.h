@@ -1,14 +1,15 @@
 /* -*- c++ -*- ----------------------------------------------------------
    IsoPack: command state_files (doc/state_files.md)
      state_files commit STEM ROW [fields N] [append TABLE HEADER]
-     state_files check STEM VARIABLE [fields N]
+     state_files check STEM VARIABLE [fields N] [files yes|no]
      state_files verify FILE
      state_files field FILE NAME VARIABLE columns HEADER [missing VALUE]
    commit: after record_files.lmp, checks that STEM.restart, .grains and .contacts are whole, writes
    their manifest STEM.check and then the row STEM.row, each whole or not at all, and appends the row
    to TABLE (its header first if TABLE is new). check: sets the equal-style VARIABLE to 1 if the state
-   is complete (its row whole, its files whole and as the manifest lists), else 0; a row whose state
-   is not whole is moved to STEM.row.torn with a warning, so that the state is recomputed. verify:
+   is complete (its row whole and, unless files no, its restart and the dumps present whole and as
+   the manifest lists), else 0; a row whose state is not whole is moved to STEM.row.torn with a
+   warning, so that the state is recomputed. verify:
    stops with an error if FILE (a restart to read) is not whole or differs from its manifest. field:
    sets the string VARIABLE to the field NAME (one of the tab-separated HEADER) of the row of the
    state FILE (its .row or .restart); VALUE (default NONE) if there is none.

@@ -207,22 +207,26 @@ inline std::string manifest_line(const std::string &suffix, const FileDigest &di
   return suffix + " " + std::to_string(digest.size) + " " + crc + "\n";
 }
 
-// Empty if every file of the state is whole and, where <stem>.check exists, as it lists; else what is
-// wrong, naming the file. A state written before manifests existed is checked for wholeness only.
+// Empty if the state's restart and each of its dumps that is present are whole and, where <stem>.check
+// exists, as it lists; else what is wrong, naming the file. A dump may be missing (deleted to save
+// space: the restart is what a resumed deck reads); a state written before manifests existed is
+// checked for wholeness only.
 inline std::string state_problem(const std::string &stem)
 {
-  for (const auto &suffix : state_file_suffixes()) {
-    const std::string problem = state_file_problem(stem, suffix);
-    if (!problem.empty()) return problem;
-  }
   std::string manifest;
-  if (!read_text(stem + ".check", manifest)) return "";
+  const bool listed = read_text(stem + ".check", manifest);
   const auto lines = split_lines(manifest);
   for (const auto &suffix : state_file_suffixes()) {
-    const std::string expected = manifest_line(suffix, digest_file(stem + "." + suffix));
-    bool listed = false;
-    for (const auto &line : lines) listed = listed || line + "\n" == expected;
-    if (!listed) return stem + "." + suffix + " differs from its size and checksum in " + stem + ".check (corrupt)";
+    const std::string path = stem + "." + suffix;
+    struct stat present {};
+    if (suffix != "restart" && stat(path.c_str(), &present) != 0) continue;
+    const std::string problem = state_file_problem(stem, suffix);
+    if (!problem.empty()) return problem;
+    if (!listed) continue;
+    const std::string expected = manifest_line(suffix, digest_file(path));
+    bool found = false;
+    for (const auto &line : lines) found = found || line + "\n" == expected;
+    if (!found) return path + " differs from its size and checksum in " + stem + ".check (corrupt)";
   }
   return "";
 }

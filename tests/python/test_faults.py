@@ -21,8 +21,8 @@ SERIES = "F"    # the cycle records its start state under its own name: state 0 
 
 
 def cycle(run_dir, log, **extra):
-    variables = dict(QUICK, **CYCLE, series=SERIES, sample=1, dir=run_dir, start=os.path.join(run_dir, "..", "start",
-                     START + ".restart"), summary=os.path.join(run_dir, "summary.tsv"), **extra)
+    variables = dict(QUICK, **CYCLE, series=SERIES, sample=1, dir=run_dir, start=os.path.join(os.path.dirname(run_dir),
+                     "start", START + ".restart"), summary=os.path.join(run_dir, "summary.tsv"), **extra)
     return deck("cycle.lmp", log, **variables)
 
 
@@ -129,3 +129,113 @@ def test_a_disk_full_at_each_write_resumes_to_the_uninterrupted_rows(cycle_refer
         assert sorted(os.listdir(os.path.join(disk.path, "states"))) == reference["states"]
     finally:
         disk.unmount()
+
+
+@pytest.fixture(scope="module")
+def complete_cycle(assembled, tmp_path_factory):
+    """An uninterrupted cycle in an ordinary directory: the faults below are made on copies of it."""
+    if not LMP:
+        pytest.skip("ISOPACK_LMP is not set: run through ./isopack test")
+    base = str(tmp_path_factory.mktemp("torn"))
+    os.makedirs(os.path.join(base, "start"))
+    for suffix in (".restart", ".row", ".check", ".grains", ".contacts"):
+        shutil.copy(os.path.join(assembled, "states", START + suffix), os.path.join(base, "start"))
+    run_dir = os.path.join(base, "complete")
+    status, output = cycle(run_dir, os.path.join(base, "complete.log"))
+    assert status == 0, output
+    return run_dir
+
+
+def copy_of(complete, tmp_path):
+    run_dir = str(tmp_path / "run")
+    shutil.copytree(complete, run_dir)
+    shutil.copytree(os.path.join(complete, "..", "start"), str(tmp_path / "start"))
+    return run_dir
+
+
+def flip_a_byte(path, at):
+    with open(path, "r+b") as handle:
+        handle.seek(at)
+        byte = handle.read(1)
+        handle.seek(at)
+        handle.write(bytes([byte[0] ^ 0x10]))
+
+
+def truncate_by(path, count):
+    with open(path, "r+b") as handle:
+        handle.truncate(os.path.getsize(path) - count)
+
+
+LAST = f"{SERIES}-1-02-down"
+
+
+@pytest.mark.parametrize("fault", ["restart bit flipped", "contacts torn", "grains torn", "row torn",
+                                   "manifest missing a file"])
+def test_a_torn_or_corrupt_last_state_is_said_and_recomputed(complete_cycle, tmp_path, fault):
+    """A bit-flipped restart said only "Lost atoms" when a run resumed from it; a torn dump was read."""
+    run_dir = copy_of(complete_cycle, tmp_path)
+    stem = os.path.join(run_dir, "states", LAST)
+    if fault == "restart bit flipped":
+        flip_a_byte(stem + ".restart", os.path.getsize(stem + ".restart") // 2)
+    elif fault == "contacts torn":
+        truncate_by(stem + ".contacts", 30)
+    elif fault == "grains torn":
+        truncate_by(stem + ".grains", 1)
+    elif fault == "row torn":
+        truncate_by(stem + ".row", 5)
+    else:
+        with open(stem + ".check") as handle:
+            kept = [line for line in handle if not line.startswith("grains")]
+        with open(stem + ".check", "w") as handle:
+            handle.writelines(kept)
+    rows_before = comparable(summary.read_rows(complete_cycle))
+    status, output = cycle(run_dir, str(tmp_path / "resumed.log"))
+    assert status == 0, output[-3000:]
+    warning = [line for line in output.splitlines() if line.startswith("WARNING: state_files:")]
+    assert warning and f"the state is recomputed (its row is kept as {stem}.row.torn)" in warning[0], output[-3000:]
+    named = {"restart bit flipped": f"{stem}.restart differs from its size and checksum in {stem}.check (corrupt)",
+             "contacts torn": f"{stem}.contacts ", "grains torn": f"{stem}.grains does not end in a newline (torn)",
+             "row torn": f"{stem}.row does not end in a newline (torn)",
+             "manifest missing a file": f"{stem}.grains differs from its size and checksum in {stem}.check"}[fault]
+    assert named in warning[0]
+    assert comparable(summary.read_rows(run_dir)) == rows_before
+    assert os.path.exists(stem + ".row.torn")
+
+
+def test_a_state_whose_restart_is_corrupt_is_not_resumed_from(complete_cycle, tmp_path):
+    """The restart a deck reads is verified first: a corrupt start state stops the cycle with its name."""
+    run_dir = copy_of(complete_cycle, tmp_path)
+    shutil.rmtree(run_dir)
+    start = str(tmp_path / "start" / (START + ".restart"))
+    flip_a_byte(start, 200)
+    status, output = cycle(run_dir, str(tmp_path / "corrupt.log"))
+    assert status != 0
+    assert f"ERROR: state_files verify: {start} differs from its size and checksum in" in output, output[-2000:]
+    assert not os.path.exists(os.path.join(run_dir, "summary.tsv"))
+
+
+def test_a_missing_middle_state_does_not_rewrite_the_later_ones(complete_cycle, tmp_path):
+    """doc/study.md says resuming rewrites nothing complete: a deleted middle row made the rerun recompute
+    and overwrite every later state."""
+    run_dir = copy_of(complete_cycle, tmp_path)
+    middle = os.path.join(run_dir, "states", f"{SERIES}-1-01-up")
+    os.remove(middle + ".row")
+    later = {name: os.path.getmtime(os.path.join(run_dir, "states", name))
+             for name in os.listdir(os.path.join(run_dir, "states")) if name.startswith(LAST)}
+    status, output = cycle(run_dir, str(tmp_path / "resumed.log"))
+    assert status != 0
+    assert (f"ERROR: cycle.lmp: state 1 of {SERIES}-1 is missing but the later state {LAST} is complete: resuming "
+            "would rewrite it") in output, output[-2000:]
+    assert {name: os.path.getmtime(os.path.join(run_dir, "states", name)) for name in later} == later
+
+
+def test_the_manifest_is_the_crc_python_computes(complete_cycle):
+    """src/whole_files.h's CRC-32 against zlib's (statefiles.py): independent implementations."""
+    from isopack_analysis import statefiles
+    for row in summary.read_rows(complete_cycle):
+        stem = os.path.join(complete_cycle, "states", row[summary.SUMMARY_COLUMNS.index("state")])
+        listed = statefiles.manifest(stem)
+        assert set(listed) == set(statefiles.STATE_FILE_SUFFIXES)
+        for suffix in statefiles.STATE_FILE_SUFFIXES:
+            assert statefiles.digest(f"{stem}.{suffix}") == listed[suffix]
+            assert statefiles.file_problem(stem, suffix) is None

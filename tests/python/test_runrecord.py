@@ -174,7 +174,10 @@ def test_study_checks_its_arguments_and_variables_before_anything_is_written(tmp
                             "unknown variable 'imax_up' (-var imax_up 1e-3); it is a variable of cycle.lmp")]:
         assert study.main(["--dry-run", "--series", "A", "--samples", "1", "--out", run_dir] + extra) == 2, extra
         assert message in capsys.readouterr().err, extra
-    for extra, message in [(["--n", "-5"], "--n must be an integer >= 2, got -5"),
+    for extra, message in [(["--n", "-5"], "--n must be an integer >= 10, got -5"),
+                           (["--n", "3"], "--n must be an integer >= 10, got 3"),
+                           # argparse alone took -1e6 for an option: "expected one argument" (issue 27)
+                           (["--pmax", "-1e6"], "--pmax must be a pressure > 0 in Pa, got -1000000.0"),
                            (["--samples", "0"], "--samples must be an integer >= 1, got 0"),
                            (["--jobs", "0"], "--jobs must be an integer >= 1, got 0")]:
         with pytest.raises(SystemExit) as stop:
