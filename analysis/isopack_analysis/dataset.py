@@ -20,8 +20,9 @@ import time
 from . import AnalysisError
 from .analyse import (compact_path, frictional_samples, make_gap_grid, prediction_references, sample_of,
                       state_result, summary_rows, write_compact)
-from .landmarks import cycle_ends
+from .landmarks import cycle_ends, unequilibrated_starts
 from .paths import git_commit
+from .readers import read_summary
 from .summary import stem_key
 
 MODULI_COLUMNS = ("B", "G", "BV", "GV")     # summary.tsv columns the analysis adds (doc/moduli.md)
@@ -137,7 +138,21 @@ def jobs_table(dest):
         lines.append(f"| {job['series']}-{job['sample']} | {job['states']} | {cycle_complete(states)} | "
                      f"{int(float(job['steps'])):,} | {float(job['wall_s']):.0f} | {job['commit']} | "
                      f"{job['host']}, {job['exported']} | {command} |")
-    return "\n".join(lines)
+    return "\n".join(lines + ["", equilibrium_statement(dest)])
+
+
+def equilibrium_statement(dest):
+    """What the rows say of equilibrium (written with the jobs table, so that a README cannot claim more):
+    how many states reached the paper's strict equilibrium, which did not, and which cycles started
+    from a state that did not."""
+    rows = read_summary(dest, allow_empty=True)
+    unconverged = [row["state"] for row in rows if row.get("equilibrated") != 1.0]
+    if not unconverged:
+        return f"Equilibrium, from the rows: every one of the {len(rows)} states is in strict equilibrium."
+    starts = unequilibrated_starts(rows)
+    return (f"Equilibrium, from the rows: {len(rows) - len(unconverged)} of the {len(rows)} states are in strict "
+            f"equilibrium; {', '.join(unconverged)} are not (equilibrated 0: the step limit was reached first). "
+            f"Cycles started from such a state: {', '.join(starts) if starts else 'none'}.")
 
 
 def cycle_complete(states):

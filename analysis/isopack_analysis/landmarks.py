@@ -30,6 +30,9 @@ def comparison_with_paper(rows):
                  f"{', '.join(broken) if broken else 'none'}")
     unconverged = [row["state"] for row in rows if row.get("equilibrated") != 1.0]
     lines.append(f"States not equilibrated within the step limit: {', '.join(unconverged) if unconverged else 'none'}")
+    unsettled = unequilibrated_starts(rows)
+    lines.append("Cycles started from a state not equilibrated (their rows' start_equilibrated, or their state 0): "
+                 f"{', '.join(unsettled) if unsettled else 'none'}")
     return lines
 
 
@@ -107,3 +110,20 @@ def _phi_change(dphi):
         return ""
     text = f", phi change {np.mean(dphi):+.1e}"
     return text + (f" ± {np.std(dphi, ddof=1):.1e}" if len(dphi) > 1 else "")
+
+
+def unequilibrated_starts(rows):
+    """The jobs (series-sample) whose cycle started from a state that did not reach equilibrium: rows
+    with start_equilibrated 0 (cycle.lmp, start_unequilibrated run), or, in rows written before that
+    column, a state 0 with equilibrated 0 and a cycle after it."""
+    jobs = {}
+    for row in rows:
+        jobs.setdefault(f"{row['series']}-{row['sample']}", []).append(row)
+    found = []
+    for name, states in jobs.items():
+        flagged = any(row.get("start_equilibrated") == 0.0 for row in states)
+        start = [row for row in states if row["leg"] == "assemble"]
+        legacy = bool(start) and start[0].get("equilibrated") != 1.0 and len(states) > 1
+        if flagged or legacy:
+            found.append(name)
+    return found

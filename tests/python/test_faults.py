@@ -33,10 +33,21 @@ def pages(directory):
     return total
 
 
-def comparable(rows):
-    """The rows without their wall-clock column."""
-    wall = summary.SUMMARY_COLUMNS.index("wall_s")
-    return [fields[:wall] + fields[wall + 1:] for fields in rows]
+def assert_same_rows(resumed, uninterrupted):
+    """The same states, with the same values: a resumed state starts from the restart file, whose set-up
+    evaluates the viscous forces at full-step velocities (doc/study.md, "Resuming"), so the values are
+    compared to 1e-6 and the steps to 2 %; wall_s not at all."""
+    names = summary.SUMMARY_COLUMNS
+    assert [row[names.index("state")] for row in resumed] == [row[names.index("state")] for row in uninterrupted]
+    for mine, theirs in zip(resumed, uninterrupted):
+        for name, a, b in zip(names, mine, theirs):
+            if name in ("series", "leg", "state"):
+                assert a == b, (name, mine)
+            elif name == "steps":
+                assert float(a) == pytest.approx(float(b), rel=0.02), (name, mine[names.index("state")])
+            elif name != "wall_s":
+                assert float(a) == pytest.approx(float(b), rel=1e-6, abs=1e-12, nan_ok=True), \
+                    (name, mine[names.index("state")])
 
 
 class Tmpfs:
@@ -125,7 +136,7 @@ def test_a_disk_full_at_each_write_resumes_to_the_uninterrupted_rows(cycle_refer
         disk.mount(64 * 1024)
         status, output = cycle(disk.path, os.path.join(reference["base"], f"resumed-{which}.log"))
         assert status == 0, output[-3000:]
-        assert comparable(summary.read_rows(disk.path)) == comparable(reference["rows"])
+        assert_same_rows(summary.read_rows(disk.path), reference["rows"])
         assert sorted(os.listdir(os.path.join(disk.path, "states"))) == reference["states"]
     finally:
         disk.unmount()
@@ -188,7 +199,7 @@ def test_a_torn_or_corrupt_last_state_is_said_and_recomputed(complete_cycle, tmp
             kept = [line for line in handle if not line.startswith("grains")]
         with open(stem + ".check", "w") as handle:
             handle.writelines(kept)
-    rows_before = comparable(summary.read_rows(complete_cycle))
+    rows_before = summary.read_rows(complete_cycle)
     status, output = cycle(run_dir, str(tmp_path / "resumed.log"))
     assert status == 0, output[-3000:]
     warning = [line for line in output.splitlines() if line.startswith("WARNING: state_files:")]
@@ -198,7 +209,7 @@ def test_a_torn_or_corrupt_last_state_is_said_and_recomputed(complete_cycle, tmp
              "row torn": f"{stem}.row does not end in a newline (torn)",
              "manifest missing a file": f"{stem}.grains differs from its size and checksum in {stem}.check"}[fault]
     assert named in warning[0]
-    assert comparable(summary.read_rows(run_dir)) == rows_before
+    assert_same_rows(summary.read_rows(run_dir), rows_before)
     assert os.path.exists(stem + ".row.torn")
 
 
@@ -239,3 +250,40 @@ def test_the_manifest_is_the_crc_python_computes(complete_cycle):
         for suffix in statefiles.STATE_FILE_SUFFIXES:
             assert statefiles.digest(f"{stem}.{suffix}") == listed[suffix]
             assert statefiles.file_problem(stem, suffix) is None
+
+
+def column(rows, name):
+    return [row[summary.SUMMARY_COLUMNS.index(name)] for row in rows]
+
+
+def test_a_cycle_keeps_its_start_state_flag_and_marks_every_row(complete_cycle):
+    """State 0 is the start state under the cycle's name: its flag is the source row's, not a `run 0`'s
+    test of the forces of v(t+dt)."""
+    with open(os.path.join(complete_cycle, "..", "start", START + ".row")) as handle:
+        source = handle.read().rstrip("\n").split("\t")
+    rows = summary.read_rows(complete_cycle)
+    assert column(rows, "equilibrated")[0] == source[summary.SUMMARY_COLUMNS.index("equilibrated")] == "1"
+    assert column(rows, "start_equilibrated") == ["1"] * len(rows)
+
+
+def test_a_cycle_from_an_unequilibrated_state_runs_only_when_asked_and_says_so(complete_cycle, tmp_path):
+    """validation/n4000's A-5, A1M-5 and A3M-5 were cycled from an assembly stopped at the step limit,
+    and nothing said so."""
+    run_dir = copy_of(complete_cycle, tmp_path)
+    shutil.rmtree(run_dir)
+    row_path = str(tmp_path / "start" / (START + ".row"))
+    with open(row_path) as handle:
+        fields = handle.read().rstrip("\n").split("\t")
+    fields[summary.SUMMARY_COLUMNS.index("equilibrated")] = "0"
+    with open(row_path, "w") as handle:
+        handle.write("\t".join(fields) + "\n")
+    status, output = cycle(run_dir, str(tmp_path / "refused.log"))
+    assert status != 0
+    assert "did not reach equilibrium (its row says equilibrated 0); give -var start_unequilibrated run" in output
+    assert not os.path.exists(os.path.join(run_dir, "summary.tsv"))
+    status, output = cycle(run_dir, str(tmp_path / "asked.log"), start_unequilibrated="run")
+    assert status == 0, output[-2000:]
+    assert "WARNING: cycle.lmp: the start state" in output
+    rows = summary.read_rows(run_dir)
+    assert column(rows, "equilibrated")[0] == "0"
+    assert column(rows, "start_equilibrated") == ["0"] * len(rows)
