@@ -110,7 +110,7 @@ find_package(GTest REQUIRED)
 add_executable(isopack_unit_tests
   tests/unit/test_cell_controller.cpp tests/unit/test_contact_batch.cpp tests/unit/test_contact_law.cpp
   tests/unit/test_deck_variables.cpp tests/unit/test_equilibrium_test.cpp tests/unit/test_fabric_tensor.cpp
-  tests/unit/test_host_check.cpp
+  tests/unit/test_host_check.cpp tests/unit/test_whole_files.cpp
   tests/unit/test_packing_metrics.cpp tests/unit/test_relaxation.cpp tests/unit/test_structure_factor.cpp)
 target_include_directories(isopack_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(isopack_unit_tests PRIVATE GTest::gtest_main)
