@@ -18,7 +18,7 @@ import argparse
 import os
 import sys
 
-from . import runner
+from . import drivers, runner
 from .cycles import format_average, format_samples
 from .jobs import Job, protocol_seed
 from .progress import Progress
@@ -103,6 +103,10 @@ def table(series, variants, out_dir):
 
 def main(argv=None):
     args = parse(sys.argv[1:] if argv is None else argv)
+    return drivers.guarded("sweep", lambda: run(args))
+
+
+def run(args):
     failures = {}
     if not args.table_only:
         progress = Progress(quiet_thermo=True)
