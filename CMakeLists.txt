@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 # IsoPack: a LAMMPS plugin (isopackplugin.so), its unit tests and its LAMMPS integration tests.
 #
 #   cmake -S . -B build -DLAMMPS_SOURCE_DIR=<lammps>/ -DLAMMPS_BINARY_DIR=<folder of lmp, liblammps.so>

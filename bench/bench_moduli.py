@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Cost of the stiffness-matrix moduli (analysis/isopack_analysis/moduli.py, doc/moduli.md) on a 4000-grain state and on
 its 2 x 2 x 2 replica (32 000 grains, the same periodic equilibrium state, so the same moduli).
 

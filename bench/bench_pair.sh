@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-only
 # Speed of pair gran/hertz/mindlin against LAMMPS's pair granular (same elastic law) and
 # pair gran/hertz/history, on one dense 4000-bead packing, with 1 and 2 MPI ranks (issue 3).
 # usage: bench/bench_pair.sh [steps per run, default 8000] [repeats, default 3]

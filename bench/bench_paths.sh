@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-only
 # The cost of a step of the stress paths against the isotropic cell, side by side on one state, and
 # what a whole 4000-bead path then costs (doc/study.md "Stress paths", bench/README.md).
 #

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-only
 # Steps (and seconds) from one equilibrium to the next: fix press/quasistatic against LAMMPS's
 # fix deform/pressure and fix press/berendsen, same pair style, same criteria (paper II, III A)
 # checked through variables for all three (doc/fix_press_quasistatic.md, bench/README.md).

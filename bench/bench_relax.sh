@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-only
 # Steps and seconds to the paper's equilibrium per relaxation scheme (fix relax/quasistatic, the
 # decks' variable relax; doc/fix_relax_quasistatic.md), the same gas and the same states for every
 # scheme, the ratio to `paper` side by side (issue 13, item 5; figures in bench/README.md).

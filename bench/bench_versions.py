@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Helpers of bench/bench_versions.sh: the same physics on every LAMMPS version IsoPack builds for.
 
   bench_versions.py cycle OUT            assembles 100 beads (protocol A) and cycles them 1e4 -> 1e5 -> 1e4 Pa

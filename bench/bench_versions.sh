@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-only
 # The same physics on every LAMMPS version IsoPack builds for (issue 17), then the pair's speed on each.
 # usage: bench/bench_versions.sh [steps=2000] [repeats=3]
 # For each version (BENCH_VERSIONS, default: every version of tools/setup.sh, the default first), with

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-only
 # compute structure/factor's estimate (CIC grid + FFTW) against the direct sum over particles.
 # usage: bench/structure_factor.sh [n points] [grid M]
 set -euo pipefail

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // S(k) of n random points: the CIC + FFTW estimate of compute structure/factor against the direct
 // sum over particles, same modes and bins. Prints times, their ratio and the largest deviation.
 // Build and run: bench/structure_factor.sh [n] [M]

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // Equations of motion of the sides of a stress-controlled periodic cell (doc/model.md section 4),
 // used by fix press/quasistatic (doc/fix_press_quasistatic.md). Pure and header-only.
 //

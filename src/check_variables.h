@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* -*- c++ -*- ----------------------------------------------------------
    IsoPack: command check_variables (doc/study.md, "Variables")
      check_variables DECK TABLE

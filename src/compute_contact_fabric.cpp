@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: compute contact/fabric (doc/compute_contact_fabric.md).
    Two reductions over the ranks, in the order fabric_tensor.h prescribes: (1) the count and sum of N

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* -*- c++ -*- ----------------------------------------------------------
    IsoPack: compute contact/fabric (doc/compute_contact_fabric.md)
    The tensor itself is in fabric_tensor.h, the names of the vector in fabric_outputs.h; the

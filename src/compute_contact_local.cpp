@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: compute contact/local (doc/compute_contact_local.md).
    Rows are the contact records of pair gran/hertz/mindlin flagged `counted`, so that each contact

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* -*- c++ -*- ----------------------------------------------------------
    IsoPack: compute contact/local (doc/compute_contact_local.md)
    One row per contact of pair gran/hertz/mindlin, for dump local.

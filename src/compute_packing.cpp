@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: compute packing (doc/compute_packing.md).
    Three reductions over the ranks, in the order packing_metrics.h prescribes: (0) the pressure and

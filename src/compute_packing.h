@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* -*- c++ -*- ----------------------------------------------------------
    IsoPack: compute packing (doc/compute_packing.md)
    The measurements themselves are in packing_metrics.h; this class gathers the contact records of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: compute structure/factor (doc/compute_structure_factor.md).
    Every rank spreads its own atoms on a full M^3 grid; the grids and the self-term sums are added

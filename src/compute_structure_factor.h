@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* -*- c++ -*- ----------------------------------------------------------
    IsoPack: compute structure/factor (doc/compute_structure_factor.md)
    The estimate (cloud-in-cell grid, FFT, deconvolution, self term) is in structure_factor.h; this

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // Batched evaluation of the contact law of contact_law.h, for the inner loop of gran/hertz/mindlin.
 //
 // The pair style gathers the touching pairs into a ContactBatch (records of values, which

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The contact law of Agnolin & Roux (paper II, eqs. 1-4; doc/model.md sections 2-3):
 // Hertz normal force, normal viscous damping at a fixed fraction of critical, the tangent Mindlin
 // stiffness with scale-down on unloading, objectivity and Coulomb friction.

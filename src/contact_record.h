@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // What the pair style gran/hertz/mindlin publishes about each contact at the last force evaluation,
 // for the measurement computes (compute packing, compute contact/local). No LAMMPS dependency.
 #ifndef ISOPACK_CONTACT_RECORD_H

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The variables of the IsoPack decks (lammps-inputs/variables.tsv) and their checks, pure and
 // header-only: the command check_variables (check_variables.cpp) applies them to the variables
 // given with -var, and analysis/isopack_analysis/deckvars.py applies the same table, with the same forms and

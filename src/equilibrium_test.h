@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The equilibrium test of Agnolin & Roux, paper II section III A (doc/model.md section 5): a packing
 // under prescribed diagonal stresses Sigma_alpha is in equilibrium when, all at once,
 //   - every force coordinate on every grain is below eps_F = tol_F P a^2,

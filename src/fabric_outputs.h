@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The outputs of compute contact/fabric (its global vector, 1-based as in c_ID[i]), named once: the
 // compute's compute_vector(), the tests, analysis/isopack_analysis/fabric.py (the same names as the
 // keys of its dict) and lammps-inputs/fabric_outputs.lmp (LAMMPS variables fabric_NAME for the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The contact fabric tensor (doc/compute_contact_fabric.md): F = <n (x) n> over the force-carrying contacts
 // (trace 1), its anisotropy a = sqrt(3/2 F':F') with F' = F - I/3 (|f - l| for F = diag(l, l, f)),
 // and the same tensor over the strong (N > <N>) and the weak (N <= <N>) contacts, each normalised

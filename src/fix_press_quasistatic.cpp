@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: fix press/quasistatic (doc/fix_press_quasistatic.md): the cell step, its place in
    LAMMPS's step, the outputs and the restart. The keywords are read in

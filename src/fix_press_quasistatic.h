@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* -*- c++ -*- ----------------------------------------------------------
    IsoPack: fix press/quasistatic (doc/fix_press_quasistatic.md)
    A stress-controlled periodic cell with the equilibrium test of Agnolin & Roux (paper II, III A).

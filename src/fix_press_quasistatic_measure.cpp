@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: fix press/quasistatic (doc/fix_press_quasistatic.md): what it measures of the packing
    at every step (stress, contacts, solid fraction, the grains' forces, moments and energies) and

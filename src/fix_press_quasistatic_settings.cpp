@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: fix press/quasistatic (doc/fix_press_quasistatic.md): its keywords (the constructor,
    through KeywordParser: a table of keywords, a small function each), the targets and imax as

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: fix relax/quasistatic (doc/fix_relax_quasistatic.md): the schemes' place in LAMMPS's
    step, the loops over the group, FIRE's time step, the outputs. The arguments are read in

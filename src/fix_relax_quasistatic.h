@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* -*- c++ -*- ----------------------------------------------------------
    IsoPack: fix relax/quasistatic (doc/fix_relax_quasistatic.md)
    Relaxation schemes for the stored velocities and spins (the motion relative to the cell's affine

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: fix relax/quasistatic (doc/fix_relax_quasistatic.md): its arguments (the constructor,
    through KeywordParser: the scheme and its value, then a table of keywords, a small function each).

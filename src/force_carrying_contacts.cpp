@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: the force-carrying contacts of a group (force_carrying_contacts.h).
 ------------------------------------------------------------------------- */

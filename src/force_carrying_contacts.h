@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* -*- c++ -*- ----------------------------------------------------------
    IsoPack: the force-carrying contacts of a group, as the measurement computes count them
    (doc/model.md section 6, doc/compute_packing.md): the contact records of pair gran/hertz/mindlin

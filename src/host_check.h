@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // Pure check that a LAMMPS host matches what the plugin was compiled against.
 // LAMMPS itself only logs a version mismatch, and a size mismatch silently breaks memory layouts
 // (lammps-notes.md), so the plugin refuses to register its styles instead.

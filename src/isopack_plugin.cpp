@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The single registration file of the IsoPack plugin. Each style registers here, once.
 #include "lammpsplugin.h"
 

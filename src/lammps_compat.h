@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The one place where IsoPack meets the differences between the LAMMPS versions it builds for
 // (tools/setup.sh, ISOPACK_LAMMPS_VERSIONS: 4 Feb 2025 and 4 Jul 2026). Each difference is told apart by
 // what LAMMPS's own headers declare (the member that exists), not by a version number, so that a

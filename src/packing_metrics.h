@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // Measurements on a granular packing (doc/model.md section 6; paper II eqs. 7, 11-13):
 // solid fraction, coordination numbers, rattlers, force moments Z(2), Z(5/3), Z~(5/3), friction
 // mobilisation M1, M2, elastic energy, and the pressure predicted by eq. (7).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: pair style gran/hertz/mindlin (doc/pair_gran_hertz_mindlin.md), its batched loop.
    The common time step (advance, no records, no dissipation tally) evaluates the touching pairs in

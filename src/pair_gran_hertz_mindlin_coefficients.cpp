@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: pair style gran/hertz/mindlin (doc/pair_gran_hertz_mindlin.md), its per-type
    coefficients: the arrays, pair_coeff and its checks, the mixing of init_one(), and the

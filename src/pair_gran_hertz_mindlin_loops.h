@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* -*- c++ -*- ----------------------------------------------------------
    IsoPack: pair style gran/hertz/mindlin (doc/pair_gran_hertz_mindlin.md).
    What its loops share (pair_gran_hertz_mindlin_batched.cpp, _scalar.cpp, _near.cpp): the walk over

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The outputs of fix press/quasistatic (its global vector, 1-based as in f_ID[i]), named once:
 // the fix's compute_vector(), the tests, and lammps-inputs/cell_outputs.lmp (LAMMPS variables
 // cell_NAME for the decks, bench/ and analysis/isopack_analysis/progress.py), which the test

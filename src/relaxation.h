@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: relaxation schemes for the motion of the grains relative to the cell's affine field
    (fix relax/quasistatic, doc/fix_relax_quasistatic.md). Pure: no LAMMPS.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // Structure factor S(k) = |sum_j exp(-i k.x_j)|^2 / n of points in a periodic orthogonal cell,
 // spherically averaged in bins of |k| (doc/compute_structure_factor.md).
 //

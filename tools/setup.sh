@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 # Set-up helpers for ./isopack: system packages, the LAMMPS host, the plugin build.
 # Sourced by ./isopack; every function is idempotent and quick when nothing is missing.
 

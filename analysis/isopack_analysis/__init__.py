@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Post-processing of IsoPack runs: paper II's quantities, tables, figures and a report.
 
 Reads what the decks write (doc/data-formats.md) and recomputes every quantity of

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """x0 and z* under a stricter backbone rule: grains with fewer than k force-carrying contacts removed
 recursively (a removed grain's contacts no longer count for its neighbours).
 

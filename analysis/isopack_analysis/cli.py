@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Command line: python3 -m isopack_analysis RUN_DIR... [--out DIR] [--only FIGURE...]; a RUN_DIR may be a reference
 dataset (analysis/isopack_analysis/dataset.py)."""
 import argparse

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Does a relaxation scheme change the states? (issue 13, item 6; doc/validation.md, "Relaxation schemes").
 
     python3 -m isopack_analysis.compare REF RUN [RUN ...] [--scale RUN ...] [--series A D ...] [--states]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Sample averages along the cycle: what the figures and tables plot (mean, one standard deviation)."""
 import numpy as np
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Pressure cycles: branches, Delta Phi_irr(P), the energy balance of eq. (14), the homogeneous
 shrinking / expansion predictions of section III D, and averages over samples."""
 import numpy as np

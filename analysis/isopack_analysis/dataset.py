@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Reference datasets: runs kept in a compact, committable form (doc/analysis.md, "Reference datasets").
 
     /usr/bin/python3 -m isopack_analysis.dataset export RUN_DIR... DEST [--series NAME...] [--seed N]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """The variables of the decks (lammps-inputs/variables.tsv) and their checks, for the drivers' --var.
 
 The same table, forms and messages as the command check_variables that the decks run first

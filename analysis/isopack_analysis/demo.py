@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """./isopack demo: the main job, a small version of paper II's study (doc/study.md).
 
 Series A (frictionless assembling, 10 kPa) and D (direct compression with mu = 0.3, 1 kPa) of one

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """What the drivers (demo, study) share around run_jobs: their last arguments and checks, the
 command for the run's record, and their closing lines (summary, analysis, cycle landmarks)."""
 import math

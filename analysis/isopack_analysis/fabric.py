@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """The contact fabric of one state (doc/model.md section 6, doc/compute_contact_fabric.md): the Python twin of
 `compute contact/fabric`, from a state's dumps.
 

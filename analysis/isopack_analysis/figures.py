@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Paper II's figures (PNG and PDF), in its layout: log pressure axis, kappa^-1 on top, Table I
 values as reference markers."""
 import os

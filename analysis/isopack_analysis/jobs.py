@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """What a job of a study is (one sample of one series), the decks it runs and the pressures of its
 cycle: what the runner runs and the run record records (runner.py, runrecord.py), both standing on
 this module and not on each other."""

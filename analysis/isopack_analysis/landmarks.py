@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """The cycle landmarks the drivers print at the end of a run and the report repeats: a run's summary
 rows (as compute packing wrote them, not recomputed) next to paper II's Table I and section III B."""
 import math

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Launching one deck: the command line (mpirun or MPI_LAUNCHER, lmp, the deck's variables), a
 snapshot of the decks for a run, and the deck's end, with LAMMPS's or the launcher's own words when
 it fails."""

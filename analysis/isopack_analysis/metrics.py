@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Quantities of one equilibrated state (doc/model.md section 6), recomputed from the dumps."""
 import numpy as np
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Elastic moduli of an equilibrated state from the stiffness matrix of its contact network (paper III:
 Agnolin & Roux, PRE 76, 061304, 2007), doc/moduli.md.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Crystalline order of a state: Steinhardt bond-orientational order (Steinhardt, Nelson & Ronchetti,
 PRB 28, 784, 1983) and the ten Wolde criterion for crystal-like grains (ten Wolde, Ruiz-Montero &
 Frenkel, J. Chem. Phys. 104, 9932, 1996), on the 12 nearest neighbours of each grain.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Figures of the stress paths (stress_paths.py): one column per series, one row per quantity; each
 (series, I) group drawn as its mean over samples at matching control values with a +- sd band, over
 the samples' own curves as thin lines. The functions return the figure; save_path_figures saves them as

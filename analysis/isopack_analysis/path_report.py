@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """The stress paths' report: figures (path_figures) and the section's tables (stress_paths) of runs, and
 the command line (doc/analysis.md, "Stress paths"):
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Where the checkout's files are, and which commit it is: for the drivers, the run records and the datasets.
 
 The package lives in analysis/isopack_analysis/ of the checkout: `import isopack_analysis` needs

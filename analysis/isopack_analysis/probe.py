@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Small-strain probes of lammps-inputs/probe_moduli.lmp against the stiffness matrix (doc/moduli.md, "Probes").
 
     /usr/bin/python3 -m isopack_analysis.probe OUT [--E 70e9] [--nu 0.3]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Progress of running decks: LAMMPS's screen lines, one line per event, prefixed by the job."""
 import os
 import re

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Pushing rattlers against the backbone (paper II section II D, z_II(h)).
 
 Each rattler is moved, with all other grains fixed, along a random direction u until it touches a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Readers for what a run writes (doc/data-formats.md): summary.tsv and LAMMPS text dumps."""
 import csv
 import os

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Paper II's reported values (Agnolin & Roux, PRE 76, 061303; doc/model.md section 7), in one place."""
 
 # Table I: initial states. Each entry: (value, one standard deviation or None when not given).

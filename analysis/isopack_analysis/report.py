@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """report.md: one page per run linking the figures and tables, with the checks, the cycle balance and landmarks."""
 import os
 

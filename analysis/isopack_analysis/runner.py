@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Runs the LAMMPS decks of lammps-inputs/ for a study: jobs, their order and resumption.
 
 A job is one sample of one series: the assembling deck (skipped by the deck itself when the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """What a run directory is: RUN/run.json, written by the runner before it runs anything there.
 
 It records every job run in the directory (series-sample: protocol, beads, seed, the start state's

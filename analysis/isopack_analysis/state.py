@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """One equilibrated state: grains and contacts as arrays, contacts indexed into the grain arrays."""
 from dataclasses import dataclass
 

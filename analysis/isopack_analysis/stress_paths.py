@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Stress paths run from recorded isotropic states (doc/analysis.md, "Stress paths"): RUN/paths.tsv read
 into curves, the peak and critical-state measures, friction and dilatancy angles, K0 and Jaky's law,
 the report section's tables, and the stress and Phi of a recorded state recomputed from its dumps.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Pair geometry with periodic boundaries: neighbour pairs, g(r), gap-dependent coordination z(h)."""
 import numpy as np
 from scipy.spatial import cKDTree

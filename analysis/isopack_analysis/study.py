@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """./isopack study: the paper-size campaign of paper II (doc/study.md).
 
 Series A, B, C, D (5 samples of 4000 beads each, assembled by their protocols and cycled to

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """summary.tsv of a run directory, made from its states/*.row files (doc/study.md): a state is complete
 when its row file is, so the table never holds a torn or repeated row."""
 import os

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """python -m isopack_analysis.sweep: a documented sweep of an assembling protocol (doc/validation.md).
 
 Each variant is a set of deck variables (NAME=VALUE[,NAME=VALUE...]; `default` for none). For every

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Table I (run next to paper), the per-state table and the consistency checks, as Markdown and CSV."""
 import csv
 import os

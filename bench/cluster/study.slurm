@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-only
 # Example batch script: the paper-size campaign of paper II (doc/study.md) on a Slurm cluster.
 # 35 jobs (A, B, C, D, A0 x 5 samples of 4000 beads) plus 10 short A cycles; each job is one LAMMPS
 # process on RANKS MPI ranks, JOBS of them at once: ask for JOBS x RANKS tasks.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-only
 # A/B of builds of the plugin on the pair benchmark (bench/bench_pair.sh must have made the
 # packing): gran/hertz/mindlin only, the builds alternating in each repeat, so that load from
 # elsewhere hits all alike. Prints every run (Pair section in ns per atom-step, and the first thermo

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Helpers of bench/bench_pair.sh.
 
   bench_pair.py coefficients DATA   shell assignments of the equivalent coefficients of the three styles

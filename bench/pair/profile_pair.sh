@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-only
 # Where gran/hertz/mindlin spends its time: builds a copy of the plugin with debug line tables
 # (-O3 -g, same flags otherwise) in $ISOPACK_BUILD_DIR-prof, runs the benchmark deck with one rank
 # under `perf record`, and prints the share of the pair style's samples per source line, each

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The rows of compute contact/local (doc/compute_contact_local.md) from every rank, on every rank:
 // the contacts as a test sums them itself, independently of the computes that read the records.
 #ifndef ISOPACK_TEST_CONTACT_ROWS_H

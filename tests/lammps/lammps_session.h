@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // A LAMMPS instance in the test process, with the IsoPack plugin loaded, and helpers that gather
 // per-atom data by atom ID over all ranks (so results compare across rank counts).
 #ifndef ISOPACK_TEST_LAMMPS_SESSION_H

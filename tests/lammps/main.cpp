@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // GoogleTest main for the integration tests: MPI is initialised once for the whole process, and only
 // rank 0 prints, so the same executable runs alone and under `mpirun -np 2`.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 #include "outputs_file.h"
 
 #include "lammps_session.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The files of lammps-inputs/ that name a style's outputs as LAMMPS variables (cell_outputs.lmp,
 // fabric_outputs.lmp: `variable PREFIX_NAME string INDEX`), checked against the style's names
 // table (press_quasistatic_outputs.h, fabric_outputs.h).

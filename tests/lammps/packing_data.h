@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // Small deterministic packings written as LAMMPS data files, so every rank count reads the same
 // atoms with the same IDs (create_atoms numbers atoms by subdomain).
 #ifndef ISOPACK_TEST_PACKING_DATA_H

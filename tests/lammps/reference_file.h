@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // Frozen reference data in the shape of LAMMPS's force-style test harness (unittest/force-styles):
 // a small YAML file of named quantities, written once from a run and compared against later, and
 // the comparison with its tolerance. Only the subset of YAML this file writes is read back.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The command check_variables inside LAMMPS: the decks' table, unknown names and bad values stop
 // every rank together with the message of deck_variables.h; good values pass.
 #include "lammps_session.h"

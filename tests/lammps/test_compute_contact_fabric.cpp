@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // compute contact/fabric inside LAMMPS: on a jammed two-type packing the vector is the tensor summed here from
 // compute contact/local's rows (with compute packing's threshold and contact count), trace 1 per class,
 // 1 rank = 2 ranks; crystals squeezed by change_box give the analytic fabric; the names file of the

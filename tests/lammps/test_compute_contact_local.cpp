@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // compute contact/local: one row per contact, each contact once over all ranks, columns as in
 // doc/data-formats.md, values checked against contacts whose forces are known exactly.
 #include "contact_rows.h"

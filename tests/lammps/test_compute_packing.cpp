@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // compute packing inside LAMMPS: an FCC crystal under pressure, the same with a rattler, hand-built
 // contacts with known forces, the identities of paper II on a disordered packing, 1 rank = 2 ranks
 // and newton on = off.

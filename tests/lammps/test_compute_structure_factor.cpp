@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // compute structure/factor inside LAMMPS: against the direct sum over the gathered particles
 // (any rank count), the Bragg peaks of an FCC crystal, and S = 1 for an ideal gas.
 #include "lammps_session.h"

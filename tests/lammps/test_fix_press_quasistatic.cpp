@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // fix press/quasistatic inside LAMMPS: Hertz crystals end at their analytic spacings, the rate cap
 // holds at every step, each equilibrium criterion decides alone, rattler spin, disordered packings
 // at 10 kPa, split run = continuous run, restart continuity, 1 rank = 2 ranks, and bad input.

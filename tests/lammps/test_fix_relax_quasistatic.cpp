@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // fix relax/quasistatic inside LAMMPS: `paper` is bit for bit the run without the fix; drag decays
 // free grains exactly as exp(-c t / t_c); no scheme changes the forces the equilibrium test reads
 // (they are the contact forces of the positions); every scheme leaves a static equilibrium as it is;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // pair gran/hertz/mindlin inside LAMMPS: the law step by step, conservation, LAMMPS's own
 // granular styles as independent references, newton, ranks, split runs, restarts and errors.
 #include "lammps_session.h"

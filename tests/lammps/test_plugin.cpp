@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The plugin loads into the host, registers its styles, survives `clear` and refuses a mismatched host.
 // What `clear` and a new instance do with loaded plugins depends on the LAMMPS version (lammps_compat.h).
 #include "lammps_session.h"

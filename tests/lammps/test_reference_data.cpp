@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // Frozen reference data (issue 15), in the shape of LAMMPS's force-style tests: a small two-type
 // frictional packing (tests/lammps/reference/two_type_packing.data) run for some tens of steps,
 // its pair energy, pair stress, per-atom forces and torques at the start and the end of the run

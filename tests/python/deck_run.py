@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Running the decks of lammps-inputs/ on small systems, for the tests of the decks (test_decks.py,
 test_path_decks.py, test_probe.py, ...): the quick settings, one deck's run, and (conftest.py) the
 100-bead A state the tests start from."""

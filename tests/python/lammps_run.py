@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Running the project's LAMMPS on a fixture state, for the tests that compare a compute with its Python
 twin (test_compute_packing.py, test_fabric.py).
 

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-only
 """Writes tests/python/fixtures/run/: a small synthetic run in the format of doc/data-formats.md.
 
 The grain positions are true mechanical equilibria of frictionless Hertzian spheres under an imposed

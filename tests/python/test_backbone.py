@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """analysis/isopack_analysis/backbone.py: the recursive backbone rule on contact graphs whose answer is
 known, the Hertz contacts recomputed from positions against eq. (1), and k = 1 against compute packing's
 own x0 and z* (the C++ measurement of the same states, from their dumps or the dataset's positions)."""

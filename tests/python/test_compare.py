@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """isopack_analysis.compare: a shift of the means beyond their standard errors is found, sampling noise is
 not, the scale runs bound what counts as immaterial, and ΔΦ over the cycle is last minus assembled."""
 import os

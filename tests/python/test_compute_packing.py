@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """The Python metrics equal `compute packing` on the same equilibrated state: two independent
 implementations of doc/model.md section 6 (a disagreement is a bug in one of them).
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Cycle quantities: branches, Delta Phi_irr, the energy balance of eq. (14), homogeneous shrinking."""
 import numpy as np
 import pytest

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Reference datasets (analysis/isopack_analysis/dataset.py): the export of the fixture run analyses as the run does."""
 import csv
 import os

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """The LAMMPS decks of lammps-inputs/ on small systems (doc/study.md): every deck runs and writes
 what it promises (doc/data-formats.md), the summary table parses, a killed run resumes without
 losing or repeating a state, the driver rebuilds summary.tsv from complete states only, and wrong

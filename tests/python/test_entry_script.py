@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """The ./isopack entry script: env prints usable exports, lmp runs decks with the plugin loaded."""
 import os
 import re

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """isopack_analysis.fabric, the Python twin of compute contact/fabric: analytic direction sets, an
 independent numpy sum on every fixture state, and the compute itself on fixture states (at 1 and 2
 ranks; skipped without the project's LAMMPS, see lammps_run.py)."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Reading what the decks write, and bad input: one clear line, exit status 2."""
 import os
 import shutil

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Per-state quantities: a hand-built contact list with exact answers, and the identities of paper II
 (eqs. 7 and 12) on the fixture's equilibrated states."""
 import numpy as np

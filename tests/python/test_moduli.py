@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Stiffness-matrix moduli (isopack_analysis/moduli.py, doc/moduli.md): Hertz crystals against their affine moduli
 derived here, the contact displacements against doc/model.md section 2, the reduced sparse solution against a
 dense pseudo-inverse on every degree of freedom (disordered packings with rattlers, a collinear two-contact

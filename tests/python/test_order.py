@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """analysis/isopack_analysis/order.py against the analytic bond order of perfect lattices and of an ideal gas."""
 import numpy as np
 import pytest

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """The command line on the fixture run: every figure (PNG and PDF), Table I, the report."""
 import csv
 import os

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """The Python package's import name (issue 15): `isopack_analysis`, found through the PYTHONPATH that
 ./isopack env exports, from any folder, with nothing of the user's environment; the code never relies
 on a module named `analysis` (another project's, or the folder analysis/ as a namespace package)."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """The stress-path decks (lammps-inputs/triaxial.lmp, shear.lmp, oedometric.lmp; doc/study.md "Stress
 paths") on 100 beads: each records what it promises in paths.tsv and states/, its rows are what the
 dumps give (recomputed by isopack_analysis.stress_paths), a path resumed from its last state continues

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """lammps-inputs/probe_moduli.lmp against the stiffness matrix (doc/moduli.md, "Probes"): a frictional D
 packing of 200 beads with mobilised friction (tests/python/fixtures/decompression-D200, state 05 at
 31.6 kPa), probed at strains 1e-7 and 1e-6, volumetric and deviatoric: every probe modulus within 3 % of

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """The progress lines of the decks: isopack_analysis.progress reads system.lmp's thermo columns by the names of
 fix press/quasistatic's outputs (lammps-inputs/cell_outputs.lmp), not by their positions."""
 from isopack_analysis import progress

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Rattler pushing: caged grains end touching three neighbours, with no overlap created."""
 import numpy as np
 import pytest

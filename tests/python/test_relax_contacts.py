@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """A state step without rearrangement, contact by contact (issue 13, item 6; doc/validation.md,
 "Relaxation schemes and the time step"): the frictional D packing of 200 beads at 31.6 kPa
 (fixtures/decompression-D200, state 05) loaded by 2 % with cycle.lmp. Every scheme keeps the

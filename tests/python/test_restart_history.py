@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Issue 16, item 5, the reported recipe in new LAMMPS processes: a frictional packing of 72 beads
 (zeta 0) runs 500 steps, a plain `write_restart f` follows, a new LAMMPS process with the plugin
 loaded reads f and continues 500 steps; its sum |T|/N and forces must be the uninterrupted run's. It

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """A deck that fails without an ERROR line of LAMMPS (the launcher failed: srun without PMI, a
 missing mpirun) is reported with the launcher's own error output, not only its exit status; the
 whole of it is kept next to the log. The real launchers on a real Slurm: test_slurm_cluster.py."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """A run directory records what it is (analysis/isopack_analysis/runrecord.py, RUN/run.json) and refuses to be
 continued with anything else; the drivers check their arguments and deck variables before anything
 is written (doc/study.md, "Variables" and "Resuming"). No LAMMPS here: a refused command must not

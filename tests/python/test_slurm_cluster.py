@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """The cluster path on a real Slurm (issue 16, item 10): this test starts a single-node Slurm of its
 own (munged, slurmctld, slurmd; a generated slurm.conf in a temporary folder: one node of 2 CPUs,
 select/cons_tres, its own ports), submits bench/cluster/study.slurm with `sbatch --wait` for a tiny

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Stress paths (isopack_analysis.stress_paths): paths.tsv read into curves, peak and critical states,
 friction and dilatancy angles, K0 and Jaky, the report section, and the stress of a state recomputed
 from hand-built dumps. The paths.tsv files are written here from analytic curves."""

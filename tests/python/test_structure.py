@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """g(r) and z(h) on an FCC crystal: shells at a, sqrt2 a, sqrt3 a, 2a with 12, 6, 24, 12 neighbours."""
 import numpy as np
 import pytest

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """isopack_analysis.sweep: variants parse and name their folders, and the table reads the committed sweeps."""
 import argparse
 import os

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """The committed paper-size datasets (validation/n4000, and validation/n4000-dt15 with the default time
 step; doc/validation.md): complete, small, and rendered by the analysis from themselves alone into
 Table I and the cycle landmarks."""

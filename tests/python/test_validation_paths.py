@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """validation/paths-n4000 (doc/validation.md, "Stress paths"): the committed rows of the stress paths at
 4000 beads say what the document says of them. Each claim is checked against the rows themselves, so
 that a dataset made again, or a change of the analysis, that no longer supports it fails here."""

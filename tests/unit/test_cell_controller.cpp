@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The cell law of fix press/quasistatic (cell_controller.h) against closed forms: the stiffness
 // estimate against finite differences of Hertz contact stresses, the rate cap, and the closed loop
 // on an affine Hertz lattice (exponential decay, no overshoot, the same number of steps at any P).

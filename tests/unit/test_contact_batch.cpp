@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The batched, branch-free contact law (contact_batch.h) against the scalar law of contact_law.h:
 // the same operations, so the same bits, over random contacts that visit every branch of the law.
 #include "contact_batch.h"

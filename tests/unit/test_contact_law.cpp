@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The pure contact law against closed forms and an independent integration (doc/model.md section 3).
 #include "contact_law.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The checks of the decks' variables (deck_variables.h): forms, messages, unknown names, the table.
 #include "deck_variables.h"
 

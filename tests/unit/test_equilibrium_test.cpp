@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The equilibrium test of paper II section III A (equilibrium_test.h): each criterion alone decides,
 // with the paper's units P a^2 and P a^3, and the rattler-spin release rule.
 #include "equilibrium_test.h"

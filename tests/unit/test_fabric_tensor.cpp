@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // Unit tests of fabric_tensor.h: direction sets whose fabric is known analytically (isotropic ones,
 // the neighbours of simple cubic and FCC crystals, a single axis), the strong/weak split on a
 // hand-made set, and the additivity that the parallel compute relies on.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // Unit tests of packing_metrics.h against hand-computed values and the identities of paper II.
 #include "contact_law.h"
 #include "packing_metrics.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // The relaxation schemes of fix relax/quasistatic (relaxation.h) against closed forms: drag's exact
 // exponential decay, FIRE's bookkeeping (the power test resetting, dt and alpha), its mixing (never
 // faster, unchanged along the force), FIRE on harmonic wells (translations and rotations, fixed and

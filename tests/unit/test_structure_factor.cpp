@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // Unit tests of structure_factor.h: the CIC + FFT estimate against the direct sum over points,
 // an FCC lattice's Bragg peaks, an ideal gas, and exact single-point results.
 #include "structure_factor.h"
