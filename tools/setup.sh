@@ -37,7 +37,7 @@ select_lammps_version() {
       LAMMPS_TREE=lammps-4Jul2026
       LAMMPS_UNPACK_INTO=lammps-4Jul2026 ;;
     *)
-      die "ISOPACK_LAMMPS_VERSION=$ISOPACK_LAMMPS_VERSION is not a version IsoPack builds (${ISOPACK_LAMMPS_VERSIONS// /, }; default $ISOPACK_LAMMPS_DEFAULT); for another LAMMPS give its source tree and build: ISOPACK_LAMMPS_SRC=... ISOPACK_LAMMPS_BIN=... (README)" ;;
+      die "ISOPACK_LAMMPS_VERSION=$ISOPACK_LAMMPS_VERSION is not a version IsoPack builds (${ISOPACK_LAMMPS_VERSIONS// /, }; default $ISOPACK_LAMMPS_DEFAULT); for another LAMMPS give its source tree and build: ISOPACK_LAMMPS_SRC=... ISOPACK_LAMMPS_BIN=... (doc/install.md)" ;;
   esac
 }
 select_lammps_version

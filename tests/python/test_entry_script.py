@@ -93,6 +93,32 @@ def test_versions_of_the_setup_are_those_of_the_plugins_guard():
         assert tree == f"lammps-{day}{month}{year}"
 
 
+def setup_facts():
+    """Every version's facts as tools/setup.sh has them: tag, name, Debian version and suite, tarball, MB, sha256."""
+    fields = ("LAMMPS_VERSION_TAG", "LAMMPS_VERSION_NAME", "LAMMPS_DEB_VERSION", "LAMMPS_DEB_SUITE",
+              "LAMMPS_TARBALL", "LAMMPS_TARBALL_MB", "LAMMPS_SHA256")
+    echo = "|".join(f"${name}" for name in fields)
+    script = (f'source tools/setup.sh; for v in $ISOPACK_LAMMPS_VERSIONS; do ISOPACK_LAMMPS_VERSION=$v; '
+              f'select_lammps_version; echo "{echo}"; done')
+    lines = subprocess.run(["bash", "-c", script], cwd=ROOT, capture_output=True, text=True,
+                           check=True).stdout.splitlines()
+    return [line.split("|") for line in lines]
+
+
+def test_the_docs_tables_of_versions_are_those_of_the_setup():
+    """doc/install.md's table (tarballs, sha256) and doc/testing.md's tested matrix name the versions of
+    tools/setup.sh, the default first."""
+    default, _ = setup_versions()
+    install = (ROOT / "doc" / "install.md").read_text()
+    rows = [line for line in install.splitlines() if re.match(r"\s*\| `\d{8}`", line)]
+    expected = [f"| `{tag}`{' (default)' if tag == default else ''} | {name} | `lammps {deb}` ({suite}) | "
+                f"`{tarball}`, {mb} MB, `{sha}` |" for tag, name, deb, suite, tarball, mb, sha in setup_facts()]
+    assert [row.strip() for row in rows] == expected
+    testing = (ROOT / "doc" / "testing.md").read_text()
+    matrix = re.findall(r"^\| (\d+ \w+ \d{4})[^|]* \| `(\d{8})`", testing, re.M)
+    assert matrix == [(name, tag) for tag, name, *_ in setup_facts()]
+
+
 def test_other_lammps_versions_are_refused_with_the_list():
     result = run("build", env={**os.environ, "ISOPACK_LAMMPS_VERSION": "20240829"})
     assert result.returncode != 0
@@ -109,3 +135,14 @@ def test_each_lammps_version_has_a_plugin_build_of_its_own():
                              capture_output=True, text=True, check=True)
         dirs.add(out.stdout.strip())
     assert dirs == {"/x/build", "/x/build-20260704"}
+
+
+def test_the_readme_gives_the_two_commands_on_its_first_screen():
+    """A newcomer meets the main job and the test command within the README's first 50 lines, and CI runs
+    that test command (issue 25)."""
+    lines = (ROOT / "README.md").read_text().splitlines()
+    start = lines.index("```") + 1
+    assert start < 50
+    commands = [line.split("#")[0].strip() for line in lines[start:lines.index("```", start)]]
+    assert commands == ["./isopack demo", "./isopack test"]
+    assert "./isopack test" in (ROOT / ".ci" / "run").read_text()

@@ -7,7 +7,7 @@ with 2 ranks per sample, through `srun --mpi=pmix` and through mpirun inside the
 RANKS above the allocation's tasks still runs one sample at a time, and that a plain srun (Debian's
 Open MPI has no Slurm PMI) fails with the launcher's own words in the message.
 
-Opt-in, since it starts daemons as root and takes a few minutes: ISOPACK_SLURM_TEST=1 (README,
+Opt-in, since it starts daemons as root and takes a few minutes: ISOPACK_SLURM_TEST=1 (doc/testing.md,
 "The cluster path on Slurm"). Skipped, saying why, without it, without the Debian packages
 slurmctld, slurmd, slurm-client and munge, when not root, or without ISOPACK_LMP."""
 import os
@@ -38,7 +38,7 @@ def why_skipped():
     if os.environ.get("ISOPACK_SLURM_TEST") != "1":
         return ("the real-Slurm test is opt-in (it starts munged, slurmctld and slurmd as root, a few minutes): "
                 "ISOPACK_SLURM_TEST=1 /usr/bin/python3 -m pytest tests/python/test_slurm_cluster.py, after "
-                "eval \"$(./isopack env)\" (README, 'The cluster path on Slurm')")
+                "eval \"$(./isopack env)\" (doc/testing.md, 'The cluster path on Slurm')")
     missing = [name for name in PROGRAMS if not program(name)]
     if missing:
         return (f"Slurm packages absent ({', '.join(missing)} not found): "
