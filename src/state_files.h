@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* -*- c++ -*- ----------------------------------------------------------
    IsoPack: command state_files (doc/state_files.md)
      state_files commit STEM ROW [fields N] [append TABLE HEADER]

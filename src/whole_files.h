@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: files written whole or not at all, and read only when whole (doc/state_files.md).
    Pure (no LAMMPS): the checksum, the checks that a dump or a restart file is whole, the checked

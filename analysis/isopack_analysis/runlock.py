@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """One run directory, one writer: RUN/run.lock, held (flock) by the driver for as long as it runs
 there, taken before the run-record check so that two drivers cannot both pass it (doc/study.md,
 "Resuming"). The kernel releases the lock of a process that ended, however it ended: a lock file

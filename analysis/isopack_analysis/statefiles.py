@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """The manifest of a recorded state's files (<stem>.check, written by the decks' command state_files
 before the state's row; doc/state_files.md): one line per file, "<suffix> <bytes> <crc32 in hex>".
 The Python twin of src/whole_files.h: zlib's CRC-32 is the one the plugin computes."""

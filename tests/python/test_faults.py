@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Faults while a run writes its states (issue 27): a disk that fills at each successive write of a
 cycle's files, torn and corrupt state files, a missing middle state. After the fault, a resumed
 run must end with the rows of an uninterrupted one, nothing torn read or kept.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """One run directory, one writer, and the drivers' failures as one line (issue 27): the lock taken
 before the run-record check, a stale lock cleared, a killed driver leaving no solver, a torn
 run.json or summary.tsv named with its file, --out at a file, a demo whose analysis failed."""

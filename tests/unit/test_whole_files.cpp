@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // whole_files.h: the checksum, the checks that a dump, a restart and a row are whole, the checked
 // atomic write and append, a state's manifest (doc/state_files.md). No LAMMPS.
 #include "whole_files.h"
