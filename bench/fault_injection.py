@@ -57,6 +57,12 @@ def state_files(run_dir):
     return sorted(name for name in os.listdir(folder) if name.endswith(SUFFIXES))
 
 
+def newest_first(run_dir):
+    folder = os.path.join(run_dir, "states")
+    names = os.listdir(folder) if os.path.isdir(folder) else []
+    return sorted(names, key=lambda name: -os.path.getmtime(os.path.join(folder, name)))
+
+
 def lmp_processes():
     found = []
     for entry in os.listdir("/proc"):
@@ -97,7 +103,7 @@ def kill_at(base, n, index, reference):
                               stderr=subprocess.DEVNULL)
     while driver.poll() is None and len(state_files(run_dir)) <= index:
         time.sleep(0.005)
-    seen = state_files(run_dir)
+    seen = newest_first(run_dir)
     driver.send_signal(signal.SIGKILL)
     driver.wait()
     deadline = time.time() + 10
@@ -107,7 +113,8 @@ def kill_at(base, n, index, reference):
     status, output = run_study(run_dir, n)
     ok = status == 0 and not orphans and same_rows(rows_of(run_dir), reference["rows"]) \
         and state_files(run_dir) == reference["files"]
-    return ok, f"killed after {seen[-1] if seen else 'nothing'}; orphans {len(orphans)}; rerun status {status}"
+    why = "" if status == 0 else "; " + " | ".join(line for line in output.splitlines() if "error" in line.lower())[:200]
+    return ok, f"killed with {seen[0] if seen else 'nothing'} the newest file; orphans {len(orphans)}; rerun status {status}{why}"
 
 
 def mount(path, kib, again=False):
