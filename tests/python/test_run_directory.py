@@ -165,3 +165,29 @@ def test_a_demo_whose_analysis_failed_fails(tmp_path, monkeypatch, capsys):
     (run_dir / "summary.tsv").write_text(open(fixture).read())    # rows whose dumps are missing
     assert drivers.finish("demo", str(run_dir), {}, analyse=True) == 1
     assert "demo: the analysis FAILED with status 2" in capsys.readouterr().err
+
+
+def test_a_full_disk_while_the_summary_is_rebuilt_is_one_line_and_leaves_no_aside_copy(tmp_path):
+    """rebuild_summary died with an OSError traceback and left an empty summary.tsv.tmp."""
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    if os.geteuid() != 0 or subprocess.run(["mount", "-t", "tmpfs", "-o", "size=8k", "tmpfs", str(disk)]).returncode:
+        pytest.skip("needs root to mount a tmpfs")
+    try:
+        states = disk / "states"
+        states.mkdir()
+        row = "\t".join(["A", "1", "assemble"] + ["1"] * (len(summary.SUMMARY_COLUMNS) - 4) + ["A-1-00-assemble"])
+        (states / "A-1-00-assemble.row").write_text(row + "\n")
+        filler = os.open(disk / "filler", os.O_WRONLY | os.O_CREAT)
+        try:
+            while os.write(filler, b"x" * 4096):
+                pass
+        except OSError:
+            pass
+        os.close(filler)
+        with pytest.raises(AnalysisError) as error:
+            summary.rebuild_summary(str(disk))
+        assert str(error.value).startswith(f"{disk}/summary.tsv: cannot be written (No space left on device)")
+        assert not os.path.exists(disk / "summary.tsv.tmp")
+    finally:
+        subprocess.run(["umount", str(disk)])
