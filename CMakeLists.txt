@@ -126,7 +126,7 @@ find_library(LAMMPS_LIBRARY NAMES lammps PATHS ${LAMMPS_BINARY_DIR} NO_DEFAULT_P
 add_executable(isopack_lammps_tests
   tests/lammps/main.cpp tests/lammps/lammps_session.cpp tests/lammps/packing_data.cpp
   tests/lammps/contact_rows.cpp tests/lammps/outputs_file.cpp
-  tests/lammps/test_check_variables.cpp tests/lammps/test_compute_contact_local.cpp
+  tests/lammps/test_check_variables.cpp tests/lammps/test_state_files.cpp tests/lammps/test_compute_contact_local.cpp
   tests/lammps/test_compute_contact_fabric.cpp tests/lammps/test_compute_packing.cpp tests/lammps/test_compute_structure_factor.cpp
   tests/lammps/test_fix_press_quasistatic.cpp tests/lammps/test_fix_relax_quasistatic.cpp
   tests/lammps/test_pair_gran_hertz_mindlin.cpp tests/lammps/test_plugin.cpp
