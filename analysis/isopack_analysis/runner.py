@@ -14,7 +14,7 @@ import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 
-from . import deckvars, runlock, runrecord
+from . import AnalysisError, deckvars, runlock, runrecord
 from .jobs import MIN_BEADS, job_decks
 from .launch import RunError, run_deck, snapshot_decks
 from .summary import rebuild_paths, rebuild_summary
@@ -160,7 +160,10 @@ def _run_locked(jobs, run_dir, workers, progress, ranks, common, command, allow_
     ordered = sorted(jobs, key=lambda job: len(dependencies(job, jobs)))
     with ThreadPoolExecutor(max_workers=max(1, workers)) as pool:
         list(pool.map(work, ordered))
-    rebuild_summary(run_dir)
-    rebuild_paths(run_dir)
+    try:
+        rebuild_summary(run_dir)
+        rebuild_paths(run_dir)
+    except AnalysisError as error:    # a full disk: said beside the jobs' own failures, not instead of them
+        failures["summary"] = str(error)
     return failures
 
