@@ -42,10 +42,20 @@ struct AffineStiffnessSums {
   void add_contact_radius(double contact_radius, double overlap, double distance, const double normal[3],
                           double weight = 1.0)
   {
-    for (int k = 0; k < 3; k++)
-      stiffness_weight[k] += weight * contact_radius * distance * distance * normal[k] * normal[k];
-    virial_weight += weight * contact_radius * overlap * distance;
+    const double weighted_radius = weight * contact_radius;
+    for (int k = 0; k < 3; k++) stiffness_weight[k] += stiffness_term(weighted_radius, distance, normal[k]);
+    virial_weight += virial_term(weighted_radius, overlap, distance);
     contacts += weight;
+  }
+  // One contact's terms, weighted_radius = weight x sqrt(R* h). Apart from the sums, so that the pair
+  // style's batch can compute them in a vectorised loop and add them in contact order (the same bits).
+  static double stiffness_term(double weighted_radius, double distance, double normal_component)
+  {
+    return weighted_radius * distance * distance * normal_component * normal_component;
+  }
+  static double virial_term(double weighted_radius, double overlap, double distance)
+  {
+    return weighted_radius * overlap * distance;
   }
 };
 

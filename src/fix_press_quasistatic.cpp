@@ -17,6 +17,7 @@
 #include "force.h"
 #include "group.h"
 #include "irregular.h"
+#include "math_const.h"
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
@@ -296,12 +297,14 @@ void FixPressQuasistatic::keep_for_control()
 void FixPressQuasistatic::measure()
 {
   update_targets();
-  measure_stress();
-  measure_contacts();
-  measure_solid_fraction();
+  double totals[STEP_SUMS], largest[2];
+  reduce_step_sums(totals, largest);
+  measure_stress(totals);
+  measure_contacts(totals);
+  solid_fraction = 4.0 * MathConst::MY_PI / 3.0 * totals[CUBED_RADII] / (domain->xprd * domain->yprd * domain->zprd);
 
   double translational_energy = 0.0, rotational_energy = 0.0;
-  isopack::PackingMeasurement grains = measure_grains(translational_energy, rotational_energy);
+  isopack::PackingMeasurement grains = measure_grains(totals, largest, translational_energy, rotational_energy);
   check_finite();
   report = isopack::assess_equilibrium(grains, tolerances);
   const double energy_unit = mean_target() / force->nktv2p * std::pow(mean_diameter, 3);

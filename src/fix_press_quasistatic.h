@@ -130,14 +130,23 @@ class FixPressQuasistatic : public Fix {
 
   void measure();
   void keep_for_control();
-  void measure_stress();
-  void measure_contacts();
+  // What measure() sums over the atoms and the contacts, summed over the ranks by one reduction:
+  // indices into the totals (fix_press_quasistatic_measure.cpp); the kinetic tensor is xx yy zz, then
+  // yz xz xy (isopack::TiltIndex).
+  enum StepSum {
+    KINETIC = 0, CUBED_RADII = 6, TRANSLATIONAL, ROTATIONAL, MOMENTUM, MASS = MOMENTUM + 3, NONFINITE,
+    STIFFNESS_WEIGHT, VIRIAL_WEIGHT = STIFFNESS_WEIGHT + 3, CONTACTS, STEP_SUMS
+  };
+  void reduce_step_sums(double *totals, double *largest);
+  void sum_atoms(double *sums, double *largest, int &kinds);
+  void measure_stress(const double *totals);
+  void measure_contacts(const double *totals);
   template <class Overlapping> void for_each_overlapping_pair(Overlapping &&overlapping) const;
   isopack::AffineStiffnessSums sum_contacts() const;
   double count_group_contacts() const;
-  isopack::PackingMeasurement measure_grains(double &translational_energy, double &rotational_energy);
+  isopack::PackingMeasurement measure_grains(const double *totals, const double *largest, double &translational_energy,
+                                             double &rotational_energy);
   double release_spin_of_group();
-  void measure_solid_fraction();
   void remap_cell(const isopack::CellShape &shape);
   void publish_box_rate();
   void flip_cell_if_needed();

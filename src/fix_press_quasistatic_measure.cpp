@@ -44,6 +44,15 @@ int nonfinite_kinds(const double *x, const double *v, const double *omega, const
   return kinds;
 }
 
+// One test for the common case: a sum of finite values minus itself is 0, of a NaN or an infinity
+// (or of an overflow, which nonfinite_kinds then clears) NaN.
+bool all_finite(const double *x, const double *v, const double *omega, const double *f, const double *torque)
+{
+  double sum = 0.0;
+  for (int k = 0; k < 3; k++) sum += x[k] + v[k] + omega[k] + f[k] + torque[k];
+  return sum - sum == 0.0;
+}
+
 std::string join_tags(const std::vector<tagint> &tags)
 {
   std::string text;
@@ -157,22 +166,89 @@ void FixPressQuasistatic::check_time_step()
              dt, largest.value, worst_tags[0], worst_tags[1], details[0], details[1]);
 }
 
-// eq. (5): contact virial from LAMMPS's pressure compute plus the kinetic term of the stored
-// velocities, which are the fluctuations since positions follow the cell affinely.
-void FixPressQuasistatic::measure_stress()
+/* ----------------------------------------------------------------------
+   What measure() needs of the atoms, in one pass, and of the contacts, summed over the ranks by one
+   reduction (and one for the two maxima). Each sum is accumulated in the order of the atoms, as by
+   the separate loops it replaces: the same bits on one rank.
+------------------------------------------------------------------------- */
+
+void FixPressQuasistatic::reduce_step_sums(double *totals, double *largest)
 {
   pressure->compute_vector();
-  double local[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  double **v = atom->v;
-  for (int i = 0; i < atom->nlocal; i++) {
-    const double mass = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
-    for (int k = 0; k < 3; k++) local[k] += mass * v[i][k] * v[i][k];
-    local[3 + isopack::YZ] += mass * v[i][1] * v[i][2];
-    local[3 + isopack::XZ] += mass * v[i][0] * v[i][2];
-    local[3 + isopack::XY] += mass * v[i][0] * v[i][1];
+  double local[STEP_SUMS] = {}, local_max[2] = {0.0, 0.0};
+  int local_kinds = 0;
+  sum_atoms(local, local_max, local_kinds);
+  // the affine stiffness (cell_controller.h) from the overlapping pairs: summed by gran/hertz/mindlin
+  // in its force evaluation of this step, else by a loop over the fix's own list
+  const isopack::AffineStiffnessSums *from_pair =
+      hertz_mindlin ? hertz_mindlin->stiffness_sums_of_step(update->ntimestep) : nullptr;
+  const isopack::AffineStiffnessSums contacts = from_pair ? *from_pair : sum_contacts();
+  for (int k = 0; k < 3; k++) local[STIFFNESS_WEIGHT + k] = contacts.stiffness_weight[k];
+  local[VIRIAL_WEIGHT] = contacts.virial_weight;
+  local[CONTACTS] = contacts.contacts;
+  MPI_Allreduce(local, totals, STEP_SUMS, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(local_max, largest, 2, MPI_DOUBLE, MPI_MAX, world);
+  nonfinite_grains = static_cast<bigint>(totals[NONFINITE]);
+  nonfinite_kinds_all = 0;
+  if (nonfinite_grains > 0) MPI_Allreduce(&local_kinds, &nonfinite_kinds_all, 1, MPI_INT, MPI_BOR, world);
+}
+
+// This rank's sums: the kinetic tensor of eq. (5) over every atom (the stress is the whole cell's),
+// the rest over the group; largest |force| and |torque| component; kinds: what is non-finite.
+void FixPressQuasistatic::sum_atoms(double *sums, double *largest, int &kinds)
+{
+  const double *__restrict x = atom->x[0], *__restrict v = atom->v[0], *__restrict omega = atom->omega[0];
+  const double *__restrict f = atom->f[0], *__restrict torque = atom->torque[0], *__restrict radius = atom->radius;
+  const double *rmass = atom->rmass, *type_mass = atom->mass;
+  const int *type = atom->type, *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  local_nonfinite.clear();
+  double kinetic[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, momentum[3] = {0.0, 0.0, 0.0};
+  double cubed_radii = 0.0, translational_sum = 0.0, rotational_sum = 0.0, mass_sum = 0.0, nonfinite = 0.0;
+  double max_force = 0.0, max_torque = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    const double mass = rmass ? rmass[i] : type_mass[type[i]];
+    const double *vi = &v[3 * i], *wi = &omega[3 * i], *fi = &f[3 * i], *ti = &torque[3 * i];
+    for (int k = 0; k < 3; k++) kinetic[k] += mass * vi[k] * vi[k];
+    kinetic[3 + isopack::YZ] += mass * vi[1] * vi[2];
+    kinetic[3 + isopack::XZ] += mass * vi[0] * vi[2];
+    kinetic[3 + isopack::XY] += mass * vi[0] * vi[1];
+    if (!(mask[i] & groupbit)) continue;
+    cubed_radii += radius[i] * radius[i] * radius[i];
+    const double inertia = SPHERE_INERTIA * mass * radius[i] * radius[i];
+    for (int k = 0; k < 3; k++) {
+      max_force = isopack::max_or_nan(max_force, std::fabs(fi[k]));
+      max_torque = isopack::max_or_nan(max_torque, std::fabs(ti[k]));
+    }
+    if (!all_finite(&x[3 * i], vi, wi, fi, ti)) {
+      const int grain_kinds = nonfinite_kinds(&x[3 * i], vi, wi, fi, ti);
+      if (grain_kinds) {
+        kinds |= grain_kinds;
+        nonfinite += 1.0;
+        if (local_nonfinite.size() < NAMED_GRAINS) local_nonfinite.push_back(atom->tag[i]);
+      }
+    }
+    translational_sum += 0.5 * mass * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]);
+    rotational_sum += 0.5 * inertia * (wi[0] * wi[0] + wi[1] * wi[1] + wi[2] * wi[2]);
+    for (int k = 0; k < 3; k++) momentum[k] += mass * vi[k];
+    mass_sum += mass;
   }
-  double kinetic[6];
-  MPI_Allreduce(local, kinetic, 6, MPI_DOUBLE, MPI_SUM, world);
+  for (int k = 0; k < 6; k++) sums[KINETIC + k] = kinetic[k];
+  for (int k = 0; k < 3; k++) sums[MOMENTUM + k] = momentum[k];
+  sums[CUBED_RADII] = cubed_radii;
+  sums[TRANSLATIONAL] = translational_sum;
+  sums[ROTATIONAL] = rotational_sum;
+  sums[MASS] = mass_sum;
+  sums[NONFINITE] = nonfinite;
+  largest[0] = max_force;
+  largest[1] = max_torque;
+}
+
+// eq. (5): contact virial from LAMMPS's pressure compute plus the kinetic term of the stored
+// velocities, which are the fluctuations since positions follow the cell affinely.
+void FixPressQuasistatic::measure_stress(const double *totals)
+{
+  const double *kinetic = &totals[KINETIC];
   const double volume = domain->xprd * domain->yprd * domain->zprd;
   const double kinetic_unit = force->mvv2e * force->nktv2p / volume;
   for (int k = 0; k < 3; k++) {
@@ -185,21 +261,12 @@ void FixPressQuasistatic::measure_stress()
   shear_stress[isopack::XY] = pressure->vector[3] + kinetic[3 + isopack::XY] * kinetic_unit;
 }
 
-// Affine stiffness of the contact network (cell_controller.h) from the overlapping pairs: summed by
-// gran/hertz/mindlin in its force evaluation of this step, else by a loop over the fix's own list.
-void FixPressQuasistatic::measure_contacts()
+void FixPressQuasistatic::measure_contacts(const double *totals)
 {
-  const isopack::AffineStiffnessSums *from_pair =
-      hertz_mindlin ? hertz_mindlin->stiffness_sums_of_step(update->ntimestep) : nullptr;
-  const isopack::AffineStiffnessSums sums = from_pair ? *from_pair : sum_contacts();
-  const double local[5] = {sums.stiffness_weight[0], sums.stiffness_weight[1], sums.stiffness_weight[2],
-                           sums.virial_weight, sums.contacts};
-  double total[5];
-  MPI_Allreduce(local, total, 5, MPI_DOUBLE, MPI_SUM, world);
   isopack::AffineStiffnessSums global;
-  for (int k = 0; k < 3; k++) global.stiffness_weight[k] = total[k];
-  global.virial_weight = total[3];
-  global.contacts = total[4];
+  for (int k = 0; k < 3; k++) global.stiffness_weight[k] = totals[STIFFNESS_WEIGHT + k];
+  global.virial_weight = totals[VIRIAL_WEIGHT];
+  global.contacts = totals[CONTACTS];
   const double trace = contact_stress[0] + contact_stress[1] + contact_stress[2];
   isopack::affine_stiffness(global, trace, stiffness);
   // z = 2 N_c / n over the group, as every other entry; the cell's stiffness above is that of
@@ -259,53 +326,11 @@ double FixPressQuasistatic::count_group_contacts() const
   return contacts;
 }
 
-void FixPressQuasistatic::measure_solid_fraction()
-{
-  double local = 0.0;
-  for (int i = 0; i < atom->nlocal; i++)
-    if (atom->mask[i] & groupbit) local += atom->radius[i] * atom->radius[i] * atom->radius[i];
-  double total;
-  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
-  solid_fraction = 4.0 * MathConst::MY_PI / 3.0 * total / (domain->xprd * domain->yprd * domain->zprd);
-}
-
-isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &translational_energy,
+isopack::PackingMeasurement FixPressQuasistatic::measure_grains(const double *totals, const double *largest,
+                                                                double &translational_energy,
                                                                 double &rotational_energy)
 {
-  double **f = atom->f, **torque = atom->torque, **v = atom->v, **omega = atom->omega, **x = atom->x;
-  double local_max[2] = {0.0, 0.0};
-  // translational, rotational, momentum (3), mass, grains with a non-finite value
-  double local_sums[7] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  int local_kinds = 0;
-  local_nonfinite.clear();
-  for (int i = 0; i < atom->nlocal; i++) {
-    if (!(atom->mask[i] & groupbit)) continue;
-    const double mass = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
-    const double inertia = SPHERE_INERTIA * mass * atom->radius[i] * atom->radius[i];
-    for (int k = 0; k < 3; k++) {
-      local_max[0] = isopack::max_or_nan(local_max[0], std::fabs(f[i][k]));
-      local_max[1] = isopack::max_or_nan(local_max[1], std::fabs(torque[i][k]));
-    }
-    const int kinds = nonfinite_kinds(x[i], v[i], omega[i], f[i], torque[i]);
-    if (kinds) {
-      local_kinds |= kinds;
-      local_sums[6] += 1.0;
-      if (local_nonfinite.size() < NAMED_GRAINS) local_nonfinite.push_back(atom->tag[i]);
-    }
-    const double translational = 0.5 * mass * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
-    const double rotational =
-        0.5 * inertia * (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2]);
-    local_sums[0] += translational;
-    local_sums[1] += rotational;
-    for (int k = 0; k < 3; k++) local_sums[2 + k] += mass * v[i][k];
-    local_sums[5] += mass;
-  }
-  double global_max[2], sums[7];
-  MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
-  MPI_Allreduce(local_sums, sums, 7, MPI_DOUBLE, MPI_SUM, world);
-  nonfinite_grains = static_cast<bigint>(sums[6]);
-  nonfinite_kinds_all = 0;
-  if (nonfinite_grains > 0) MPI_Allreduce(&local_kinds, &nonfinite_kinds_all, 1, MPI_INT, MPI_BOR, world);
+  const double *sums = &totals[TRANSLATIONAL];    // translational, rotational, momentum (3), mass
   const double mvv2e = force->mvv2e;
   // A uniform translation of the periodic packing is no departure from equilibrium, and it never
   // decays (momentum is conserved): the energy is that of the motion relative to the centre of mass.
@@ -313,8 +338,8 @@ isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &translat
   const double energy[2] = {std::max(sums[0] - 0.5 * momentum_sq / sums[5], 0.0), sums[1]};
 
   isopack::PackingMeasurement m;
-  m.max_force = global_max[0];
-  m.max_moment = global_max[1];
+  m.max_force = largest[0];
+  m.max_moment = largest[1];
   for (int k = 0; k < 3; k++) {
     m.stress[k] = stress[k];
     m.target[k] = target_now[k];

@@ -44,6 +44,40 @@ void scatter_batch(const ContactBatch *__restrict b, int count, double *__restri
     add_pair_loads(f, torque, i, j, newton_pair || j < nlocal, force_on_i, torque_on_i, torque_on_j);
   }
 }
+
+// The cell fix's stiffness sums (cell_controller.h) of a batch: the terms in a loop the compiler
+// vectorises, then their additions contact by contact in gather order, as the scalar loop adds them
+// (the same bits). A contact with a ghost j and newton off is counted by the rank of the lower tag.
+ISOPACK_BATCH_CLONES
+void add_batch_stiffness(const ContactBatch *__restrict b, int count, isopack::AffineStiffnessSums &sums,
+                         const tagint *tag, int nlocal, int newton_pair)
+{
+  using Sums = isopack::AffineStiffnessSums;
+  double terms[4][BATCH];
+  for (int k = 0; k < count; k++) {
+    const double weighted_radius = 1.0 * b->contact_radius[k];    // weight 1, as add_contact_radius's default
+    terms[0][k] = Sums::stiffness_term(weighted_radius, b->distance[k], b->nx[k]);
+    terms[1][k] = Sums::stiffness_term(weighted_radius, b->distance[k], b->ny[k]);
+    terms[2][k] = Sums::stiffness_term(weighted_radius, b->distance[k], b->nz[k]);
+    terms[3][k] = Sums::virial_term(weighted_radius, b->overlap[k], b->distance[k]);
+  }
+  double x = sums.stiffness_weight[0], y = sums.stiffness_weight[1], z = sums.stiffness_weight[2];
+  double virial = sums.virial_weight, contacts = sums.contacts;
+  for (int k = 0; k < count; k++) {
+    const int i = b->atoms[k][0], j = b->atoms[k][1];
+    if (!(newton_pair || j < nlocal || tag[i] < tag[j])) continue;
+    x += terms[0][k];
+    y += terms[1][k];
+    z += terms[2][k];
+    virial += terms[3][k];
+    contacts += 1.0;
+  }
+  sums.stiffness_weight[0] = x;
+  sums.stiffness_weight[1] = y;
+  sums.stiffness_weight[2] = z;
+  sums.virial_weight = virial;
+  sums.contacts = contacts;
+}
 }    // namespace
 
 void PairGranHertzMindlin::compute_batched(int eflag, const double *gradient, bool affine)
@@ -125,22 +159,16 @@ void PairGranHertzMindlin::flush_batch(int count, int eflag)
   evaluate_batch(&b, count, *batch_parameters);
   scatter_batch(&b, count, atom->f[0], atom->torque[0], atom->nlocal, force->newton_pair);
   // after the scatter, in the same order: the sums are the scalar loop's
-  if (sum_stiffness || evflag)
+  if (sum_stiffness) add_batch_stiffness(&b, count, *stiffness_sums, atom->tag, atom->nlocal, force->newton_pair);
+  if (evflag)
     for (int k = 0; k < count; k++) tally_batch_entry(k, eflag);
 }
 
+// Energy and virial of one contact (the steps that ask for them: thermo, a compute's, ...).
 void PairGranHertzMindlin::tally_batch_entry(int k, int eflag)
 {
   const ContactBatch &b = *batch;
   const int i = b.atoms[k][0], j = b.atoms[k][1];
-  const int nlocal = atom->nlocal;
-  const int newton_pair = force->newton_pair;
-  const tagint *tag = atom->tag;
-  if (sum_stiffness && (newton_pair || j < nlocal || tag[i] < tag[j])) {
-    const double normal[3] = {b.nx[k], b.ny[k], b.nz[k]};
-    stiffness_sums->add_contact_radius(b.contact_radius[k], b.overlap[k], b.distance[k], normal);
-  }
-  if (!evflag) return;
   double energy = 0.0;
   if (eflag) {
     isopack::ContactForce contact;
@@ -149,6 +177,6 @@ void PairGranHertzMindlin::tally_batch_entry(int k, int eflag)
     contact.tangential_stiffness = b.history[k][3];
     energy = isopack::contact_energy(contact, b.overlap[k]);
   }
-  ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, b.fx[k], b.fy[k], b.fz[k], b.separation[k][0],
+  ev_tally_xyz(i, j, atom->nlocal, force->newton_pair, energy, 0.0, b.fx[k], b.fy[k], b.fz[k], b.separation[k][0],
                b.separation[k][1], b.separation[k][2]);
 }
