@@ -44,14 +44,53 @@ int nonfinite_kinds(const double *x, const double *v, const double *omega, const
   return kinds;
 }
 
-// One test for the common case: a sum of finite values minus itself is 0, of a NaN or an infinity
-// (or of an overflow, which nonfinite_kinds then clears) NaN.
-bool all_finite(const double *x, const double *v, const double *omega, const double *f, const double *torque)
+// 0 when all n values of the five arrays are finite, else NaN: a - a is 0 for a finite a and NaN for
+// a NaN or an infinity, so the sum is the same in any order and the loop vectorises.
+double nonfinite_marker(const double *__restrict x, const double *__restrict v, const double *__restrict omega,
+                        const double *__restrict f, const double *__restrict torque, int n)
 {
-  double sum = 0.0;
-  for (int k = 0; k < 3; k++) sum += x[k] + v[k] + omega[k] + f[k] + torque[k];
-  return sum - sum == 0.0;
+  double marker = 0.0;
+#pragma omp simd reduction(+ : marker)
+  for (int k = 0; k < n; k++) marker += (x[k] - x[k]) + (v[k] - v[k]) + (omega[k] - omega[k]) + (f[k] - f[k]) +
+      (torque[k] - torque[k]);
+  return marker;
 }
+
+// The largest |value| of finite values: the same in any order.
+double largest_magnitude(const double *__restrict values, int n)
+{
+  double largest = 0.0;
+#pragma omp simd reduction(max : largest)
+  for (int k = 0; k < n; k++) {
+    const double magnitude = std::fabs(values[k]);
+    largest = magnitude > largest ? magnitude : largest;
+  }
+  return largest;
+}
+
+// What the fix sums over its grains, accumulated atom by atom (each sum in the order of the atoms).
+struct AtomSums {
+  double kinetic[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};    // m v v: xx yy zz, then yz xz xy
+  double momentum[3] = {0.0, 0.0, 0.0};
+  double cubed_radii = 0.0, translational = 0.0, rotational = 0.0, mass = 0.0, nonfinite = 0.0;
+
+  void add_kinetic(double m, const double *v)
+  {
+    for (int k = 0; k < 3; k++) kinetic[k] += m * v[k] * v[k];
+    kinetic[3 + isopack::YZ] += m * v[1] * v[2];
+    kinetic[3 + isopack::XZ] += m * v[0] * v[2];
+    kinetic[3 + isopack::XY] += m * v[0] * v[1];
+  }
+  void add_grain(double m, double radius, const double *v, const double *omega)
+  {
+    cubed_radii += radius * radius * radius;
+    const double inertia = SPHERE_INERTIA * m * radius * radius;
+    translational += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    rotational += 0.5 * inertia * (omega[0] * omega[0] + omega[1] * omega[1] + omega[2] * omega[2]);
+    for (int k = 0; k < 3; k++) momentum[k] += m * v[k];
+    mass += m;
+  }
+};
 
 std::string join_tags(const std::vector<tagint> &tags)
 {
@@ -194,52 +233,51 @@ void FixPressQuasistatic::reduce_step_sums(double *totals, double *largest)
 }
 
 // This rank's sums: the kinetic tensor of eq. (5) over every atom (the stress is the whole cell's),
-// the rest over the group; largest |force| and |torque| component; kinds: what is non-finite.
+// the rest over the group; largest |force| and |torque| component; kinds: what is non-finite. The
+// common case (group all, every value finite) takes loops without tests: the maxima in any order
+// (the same values), the sums atom by atom as in the general loop (the same bits).
 void FixPressQuasistatic::sum_atoms(double *sums, double *largest, int &kinds)
 {
-  const double *__restrict x = atom->x[0], *__restrict v = atom->v[0], *__restrict omega = atom->omega[0];
-  const double *__restrict f = atom->f[0], *__restrict torque = atom->torque[0], *__restrict radius = atom->radius;
-  const double *rmass = atom->rmass, *type_mass = atom->mass;
+  const double *x = atom->x[0], *v = atom->v[0], *omega = atom->omega[0], *f = atom->f[0], *torque = atom->torque[0];
+  const double *radius = atom->radius, *rmass = atom->rmass, *type_mass = atom->mass;
   const int *type = atom->type, *mask = atom->mask;
   const int nlocal = atom->nlocal;
   local_nonfinite.clear();
-  double kinetic[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, momentum[3] = {0.0, 0.0, 0.0};
-  double cubed_radii = 0.0, translational_sum = 0.0, rotational_sum = 0.0, mass_sum = 0.0, nonfinite = 0.0;
+  AtomSums total;
   double max_force = 0.0, max_torque = 0.0;
-  for (int i = 0; i < nlocal; i++) {
-    const double mass = rmass ? rmass[i] : type_mass[type[i]];
-    const double *vi = &v[3 * i], *wi = &omega[3 * i], *fi = &f[3 * i], *ti = &torque[3 * i];
-    for (int k = 0; k < 3; k++) kinetic[k] += mass * vi[k] * vi[k];
-    kinetic[3 + isopack::YZ] += mass * vi[1] * vi[2];
-    kinetic[3 + isopack::XZ] += mass * vi[0] * vi[2];
-    kinetic[3 + isopack::XY] += mass * vi[0] * vi[1];
-    if (!(mask[i] & groupbit)) continue;
-    cubed_radii += radius[i] * radius[i] * radius[i];
-    const double inertia = SPHERE_INERTIA * mass * radius[i] * radius[i];
-    for (int k = 0; k < 3; k++) {
-      max_force = isopack::max_or_nan(max_force, std::fabs(fi[k]));
-      max_torque = isopack::max_or_nan(max_torque, std::fabs(ti[k]));
+  if (igroup == 0 && nonfinite_marker(x, v, omega, f, torque, 3 * nlocal) == 0.0) {
+    max_force = largest_magnitude(f, 3 * nlocal);
+    max_torque = largest_magnitude(torque, 3 * nlocal);
+    for (int i = 0; i < nlocal; i++) {
+      const double mass = rmass ? rmass[i] : type_mass[type[i]];
+      total.add_kinetic(mass, &v[3 * i]);
+      total.add_grain(mass, radius[i], &v[3 * i], &omega[3 * i]);
     }
-    if (!all_finite(&x[3 * i], vi, wi, fi, ti)) {
-      const int grain_kinds = nonfinite_kinds(&x[3 * i], vi, wi, fi, ti);
+  } else {
+    for (int i = 0; i < nlocal; i++) {
+      const double mass = rmass ? rmass[i] : type_mass[type[i]];
+      total.add_kinetic(mass, &v[3 * i]);
+      if (!(mask[i] & groupbit)) continue;
+      for (int k = 0; k < 3; k++) {
+        max_force = isopack::max_or_nan(max_force, std::fabs(f[3 * i + k]));
+        max_torque = isopack::max_or_nan(max_torque, std::fabs(torque[3 * i + k]));
+      }
+      const int grain_kinds = nonfinite_kinds(&x[3 * i], &v[3 * i], &omega[3 * i], &f[3 * i], &torque[3 * i]);
       if (grain_kinds) {
         kinds |= grain_kinds;
-        nonfinite += 1.0;
+        total.nonfinite += 1.0;
         if (local_nonfinite.size() < NAMED_GRAINS) local_nonfinite.push_back(atom->tag[i]);
       }
+      total.add_grain(mass, radius[i], &v[3 * i], &omega[3 * i]);
     }
-    translational_sum += 0.5 * mass * (vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]);
-    rotational_sum += 0.5 * inertia * (wi[0] * wi[0] + wi[1] * wi[1] + wi[2] * wi[2]);
-    for (int k = 0; k < 3; k++) momentum[k] += mass * vi[k];
-    mass_sum += mass;
   }
-  for (int k = 0; k < 6; k++) sums[KINETIC + k] = kinetic[k];
-  for (int k = 0; k < 3; k++) sums[MOMENTUM + k] = momentum[k];
-  sums[CUBED_RADII] = cubed_radii;
-  sums[TRANSLATIONAL] = translational_sum;
-  sums[ROTATIONAL] = rotational_sum;
-  sums[MASS] = mass_sum;
-  sums[NONFINITE] = nonfinite;
+  for (int k = 0; k < 6; k++) sums[KINETIC + k] = total.kinetic[k];
+  for (int k = 0; k < 3; k++) sums[MOMENTUM + k] = total.momentum[k];
+  sums[CUBED_RADII] = total.cubed_radii;
+  sums[TRANSLATIONAL] = total.translational;
+  sums[ROTATIONAL] = total.rotational;
+  sums[MASS] = total.mass;
+  sums[NONFINITE] = total.nonfinite;
   largest[0] = max_force;
   largest[1] = max_torque;
 }
