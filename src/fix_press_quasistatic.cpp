@@ -1,12 +1,12 @@
 /* ----------------------------------------------------------------------
    IsoPack: fix press/quasistatic (doc/fix_press_quasistatic.md): the cell step, its place in
-   LAMMPS's step, the outputs and the restart. The keywords are read in
-   fix_press_quasistatic_settings.cpp, the packing is measured in fix_press_quasistatic_measure.cpp.
+   LAMMPS's step, the remap of the atoms and the flips. The keywords are read in
+   fix_press_quasistatic_settings.cpp, the packing is measured in fix_press_quasistatic_measure.cpp,
+   the outputs and the restart are in fix_press_quasistatic_outputs.cpp.
 ------------------------------------------------------------------------- */
 
 #include "fix_press_quasistatic.h"
 
-#include "press_quasistatic_outputs.h"
 #include "pair_gran_hertz_mindlin.h"
 
 #include "atom.h"
@@ -213,15 +213,39 @@ void FixPressQuasistatic::apply_shape(const isopack::CellShape &shape)
   domain->set_local_box();
 }
 
+// The atoms follow the cell affinely: x -> lamda in the old cell -> x in the new one, with the very
+// operations of LAMMPS's Domain::x2lamda(n) and lamda2x(n) (the same in every version IsoPack builds
+// for), fused into one pass over the atoms (the same bits: this file is compiled without FMA
+// contraction, as LAMMPS is).
 void FixPressQuasistatic::remap_cell(const isopack::CellShape &shape)
 {
-  const int nlocal = atom->nlocal;
-  domain->x2lamda(nlocal);
+  double old_inverse[6], old_low[3];
+  for (int k = 0; k < 6; k++) old_inverse[k] = domain->h_inv[k];
+  for (int k = 0; k < 3; k++) old_low[k] = domain->boxlo[k];
   for (int k = 0; k < 3; k++)
     box_rate[k] = (shape.length[k] - domain->prd[k]) / update->dt;    // LAMMPS: rate of the box lengths
   apply_shape(shape);
-  domain->lamda2x(nlocal);
+  remap_atoms(old_inverse, old_low, domain->h, domain->boxlo);
   publish_box_rate();
+}
+
+void FixPressQuasistatic::remap_atoms(const double *inverse, const double *low, const double *h,
+                                      const double *new_low)
+{
+  double *__restrict x = atom->x[0];
+  const int nlocal = atom->nlocal;
+  const double i0 = inverse[0], i1 = inverse[1], i2 = inverse[2], i3 = inverse[3], i4 = inverse[4], i5 = inverse[5];
+  const double h0 = h[0], h1 = h[1], h2 = h[2], h3 = h[3], h4 = h[4], h5 = h[5];
+  const double lo0 = low[0], lo1 = low[1], lo2 = low[2], new0 = new_low[0], new1 = new_low[1], new2 = new_low[2];
+  for (int i = 0; i < nlocal; i++) {
+    const double delta0 = x[3 * i + 0] - lo0, delta1 = x[3 * i + 1] - lo1, delta2 = x[3 * i + 2] - lo2;
+    const double lamda0 = i0 * delta0 + i5 * delta1 + i4 * delta2;
+    const double lamda1 = i1 * delta1 + i3 * delta2;
+    const double lamda2 = i2 * delta2;
+    x[3 * i + 0] = h0 * lamda0 + h5 * lamda1 + h4 * lamda2 + new0;
+    x[3 * i + 1] = h1 * lamda1 + h3 * lamda2 + new1;
+    x[3 * i + 2] = h2 * lamda2 + new2;
+  }
 }
 
 // domain->h_rate: dL/dt of the lengths, and of the tilts the rates whose (dh/dt) h^-1 has exactly
@@ -328,149 +352,4 @@ void FixPressQuasistatic::measure()
                    update->ntimestep, coordination, mean_target());
 
   pressure->addstep(update->ntimestep + 1);
-}
-
-/* ----------------------------------------------------------------------
-   A non-finite force, position, velocity, stress or cell size is an error at the step it appears,
-   never a measurement: NaN compares false with every tolerance, and max() would read it as 0.
-   Every rank has the reduced counts, so every rank stops together.
-------------------------------------------------------------------------- */
-
-double FixPressQuasistatic::compute_scalar()
-{
-  return report.equilibrium() ? 1.0 : 0.0;
-}
-
-// n is 0-based; the names (press_quasistatic_outputs.h) are the 1-based indices of f_ID[i].
-double FixPressQuasistatic::compute_vector(int n)
-{
-  using namespace isopack::press_output;
-  const double pressure_now = mean_target();
-  switch (n + 1) {
-    case SIGMA1:
-    case SIGMA2:
-    case SIGMA3:
-      return stress[n + 1 - SIGMA1];
-    case RATE1:
-    case RATE2:
-    case RATE3:
-      return strain_rate[n + 1 - RATE1];
-    case INERTIA: {
-      const double fastest = std::max({std::fabs(strain_rate[0]), std::fabs(strain_rate[1]), std::fabs(strain_rate[2]),
-                                       std::fabs(shear_rate[0]), std::fabs(shear_rate[1]), std::fabs(shear_rate[2])});
-      return isopack::inertia_number(fastest, pressure_now / force->nktv2p, mean_diameter, mean_mass / force->ftm2v);
-    }
-    case FORCE:
-      return report.force_ratio;
-    case MOMENT:
-      return report.moment_ratio;
-    case STRESS_ERROR:
-      return report.stress_error;
-    case ENERGY:
-      return report.energy_ratio;
-    case PHI:
-      return solid_fraction;
-    case SPIN_RELEASES:
-      return static_cast<double>(spin_releases);
-    case COORDINATION:
-      return coordination;
-    case ROTATIONAL_ENERGY:
-      return rotational_energy_ratio;
-    case NETWORK_LOSSES:
-      return static_cast<double>(network_losses);
-    case STIFFNESS1:
-    case STIFFNESS2:
-    case STIFFNESS3:
-      return stiffness[n + 1 - STIFFNESS1];
-    case SIGMA_YZ:
-    case SIGMA_XZ:
-    case SIGMA_XY:
-      return shear_stress[n + 1 - SIGMA_YZ];
-    case STRAIN1:
-    case STRAIN2:
-    case STRAIN3:
-      return -std::log(domain->prd[n + 1 - STRAIN1] / reference_length[n + 1 - STRAIN1]);
-    case VOLUMETRIC_STRAIN:
-      return -std::log(domain->xprd * domain->yprd * domain->zprd /
-                       (reference_length[0] * reference_length[1] * reference_length[2]));
-    case GAMMA_YZ:
-    case GAMMA_XZ:
-    case GAMMA_XY:
-      return shear_strain[n + 1 - GAMMA_YZ];
-    case RATE_YZ:
-    case RATE_XZ:
-    case RATE_XY:
-      return shear_rate[n + 1 - RATE_YZ];
-    case PREF:
-      return pressure_now;
-    case FLIPS:
-      return static_cast<double>(flips);
-    default:
-      return 0.0;
-  }
-}
-
-/* ----------------------------------------------------------------------
-   restart: the cell's state. The stress and stiffness are measured again at set-up from the
-   restored configuration, which gives the same values as at the end of the step written.
-------------------------------------------------------------------------- */
-
-void FixPressQuasistatic::write_restart(FILE *fp)
-{
-  // the first 16 entries and the layout marker at 16 are those of the isotropic layout (17 entries)
-  const double state[RESTART_SIZE] = {strain_rate[0], strain_rate[1], strain_rate[2],
-                                      box_rate[0], box_rate[1], box_rate[2],
-                                      static_cast<double>(spin_releases), network.carrying ? 1.0 : 0.0,
-                                      static_cast<double>(network_losses),
-                                      control_stress[0], control_stress[1], control_stress[2],
-                                      control_stiffness[0], control_stiffness[1], control_stiffness[2],
-                                      static_cast<double>(control_step), static_cast<double>(RESTART_SIZE),
-                                      reference_length[0], reference_length[1], reference_length[2],
-                                      shear_strain[0], shear_strain[1], shear_strain[2],
-                                      shear_rate[0], shear_rate[1], shear_rate[2], static_cast<double>(flips),
-                                      error_integral[0], error_integral[1], error_integral[2]};
-  if (comm->me == 0) {
-    const int size = sizeof(state);
-    fwrite(&size, sizeof(int), 1, fp);
-    fwrite(state, sizeof(double), RESTART_SIZE, fp);
-  }
-}
-
-// Restart files of the isotropic layout (before mixed control) hold the first 16 entries only: the
-// strains then start from the cell as it is, as with origin here. Those of mixed control before its
-// integral action (27 entries) start the integral from 0.
-void FixPressQuasistatic::restart(char *buf)
-{
-  const auto *state = reinterpret_cast<const double *>(buf);
-  const double layout = state[RESTART_SIZE_ISOTROPIC - 1];
-  if (layout != RESTART_SIZE && layout != RESTART_SIZE_ISOTROPIC && layout != RESTART_SIZE_NO_INTEGRAL)
-    error->all(FLERR, "fix press/quasistatic: restart data of an unknown layout");
-  const int size = static_cast<int>(layout);
-  for (int k = 0; k < size; k++)
-    if (!std::isfinite(state[k]))
-      error->all(FLERR, "fix press/quasistatic: the restart file holds a non-finite cell state (entry {} is {})", k,
-                 state[k]);
-  for (int k = 0; k < 3; k++) {
-    strain_rate[k] = state[k];
-    box_rate[k] = state[3 + k];
-  }
-  spin_releases = static_cast<bigint>(state[6]);
-  network.carrying = state[7] != 0.0;
-  network_losses = static_cast<bigint>(state[8]);
-  for (int k = 0; k < 3; k++) {
-    control_stress[k] = state[9 + k];
-    control_stiffness[k] = state[12 + k];
-  }
-  control_step = static_cast<bigint>(state[15]);
-  if (size == RESTART_SIZE_ISOTROPIC) return;
-  for (int k = 0; k < 3; k++) {
-    if (!origin_here) {
-      reference_length[k] = state[17 + k];
-      shear_strain[k] = state[20 + k];
-    }
-    shear_rate[k] = state[23 + k];
-  }
-  flips = static_cast<bigint>(state[26]);
-  if (size == RESTART_SIZE_NO_INTEGRAL) return;
-  for (int k = 0; k < 3; k++) error_integral[k] = state[27 + k];
 }

@@ -148,6 +148,7 @@ class FixPressQuasistatic : public Fix {
                                              double &rotational_energy);
   double release_spin_of_group();
   void remap_cell(const isopack::CellShape &shape);
+  void remap_atoms(const double *inverse, const double *low, const double *h, const double *new_low);
   void publish_box_rate();
   void flip_cell_if_needed();
 };

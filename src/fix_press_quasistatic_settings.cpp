@@ -436,16 +436,3 @@ double FixPressQuasistatic::current(const Setting &setting, const char *keyword,
                keyword, setting.variable, value, update->ntimestep);
   return value;
 }
-
-// fix_modify ID origin here: the strains count from the cell as it is now (a stress path's start).
-int FixPressQuasistatic::modify_param(int narg, char **arg)
-{
-  if (strcmp(arg[0], "origin") != 0) return 0;
-  if (narg < 2 || strcmp(arg[1], "here") != 0)
-    error->all(FLERR, "fix_modify {} origin: expected 'fix_modify {} origin here'", id, id);
-  for (int k = 0; k < 3; k++) {
-    reference_length[k] = domain->prd[k];
-    shear_strain[k] = 0.0;
-  }
-  return 2;
-}
