@@ -6,6 +6,7 @@
 
 #include "fix_press_quasistatic.h"
 
+#include "cpu_clones.h"
 #include "pair_gran_hertz_mindlin.h"
 
 #include "atom.h"
@@ -46,6 +47,7 @@ int nonfinite_kinds(const double *x, const double *v, const double *omega, const
 
 // 0 when all n values of the five arrays are finite, else NaN: a - a is 0 for a finite a and NaN for
 // a NaN or an infinity, so the sum is the same in any order and the loop vectorises.
+ISOPACK_BATCH_CLONES
 double nonfinite_marker(const double *__restrict x, const double *__restrict v, const double *__restrict omega,
                         const double *__restrict f, const double *__restrict torque, int n)
 {
@@ -57,6 +59,7 @@ double nonfinite_marker(const double *__restrict x, const double *__restrict v, 
 }
 
 // The largest |value| of finite values: the same in any order.
+ISOPACK_BATCH_CLONES
 double largest_magnitude(const double *__restrict values, int n)
 {
   double largest = 0.0;

@@ -31,17 +31,48 @@ void evaluate_batch(ContactBatch *__restrict b, int n, const BatchParameters &p)
 
 // Forces, torques and history of a batch to the atoms and the contacts, in gather order. A free
 // function with restrict pointers and no calls: the compiler need not reload the batch after every
-// store to f.
+// store to f. The pairs of one atom i follow each other (LAMMPS's half list is by i): its force and
+// torque are summed in registers while i stays, and stored when it changes, which spares a chain of
+// store, reload and add through memory from one contact to the next. The additions are those of
+// add_pair_loads in the same order (i is never the j of its own pairs): the same bits.
 void scatter_batch(const ContactBatch *__restrict b, int count, double *__restrict f, double *__restrict torque,
                    int nlocal, int newton_pair)
 {
+  if (count == 0) return;
+  int current = b->atoms[0][0];
+  double force_i[3], torque_i[3];
+  for (int d = 0; d < 3; d++) {
+    force_i[d] = f[3 * current + d];
+    torque_i[d] = torque[3 * current + d];
+  }
   for (int k = 0; k < count; k++) {
     const int i = b->atoms[k][0], j = b->atoms[k][1];
     b->store_history(k, b->history_location[k]);
+    if (i != current) {
+      for (int d = 0; d < 3; d++) {
+        f[3 * current + d] = force_i[d];
+        torque[3 * current + d] = torque_i[d];
+        force_i[d] = f[3 * i + d];
+        torque_i[d] = torque[3 * i + d];
+      }
+      current = i;
+    }
     const double force_on_i[3] = {b->fx[k], b->fy[k], b->fz[k]};
     const double torque_on_i[3] = {b->tix[k], b->tiy[k], b->tiz[k]};
     const double torque_on_j[3] = {b->tjx[k], b->tjy[k], b->tjz[k]};
-    add_pair_loads(f, torque, i, j, newton_pair || j < nlocal, force_on_i, torque_on_i, torque_on_j);
+    for (int d = 0; d < 3; d++) {
+      force_i[d] += force_on_i[d];
+      torque_i[d] += torque_on_i[d];
+    }
+    if (!(newton_pair || j < nlocal)) continue;    // with newton off, a ghost j gets nothing (add_pair_loads)
+    for (int d = 0; d < 3; d++) {
+      f[3 * j + d] -= force_on_i[d];
+      torque[3 * j + d] += torque_on_j[d];
+    }
+  }
+  for (int d = 0; d < 3; d++) {
+    f[3 * current + d] = force_i[d];
+    torque[3 * current + d] = torque_i[d];
   }
 }
 

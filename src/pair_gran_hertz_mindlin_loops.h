@@ -10,15 +10,10 @@
 
 #include "pair_gran_hertz_mindlin.h"
 
+#include "cpu_clones.h"
+
 #include "atom.h"
 
-// Dispatched at load time on the CPU (ifunc): SSE2 (any x86-64), AVX2 (x86-64-v3), AVX-512 (x86-64-v4).
-// -DISOPACK_NO_BATCH_CLONES builds only the one of the compiler flags.
-#if !defined(ISOPACK_NO_BATCH_CLONES) && defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__ELF__)
-#define ISOPACK_BATCH_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
-#else
-#define ISOPACK_BATCH_CLONES
-#endif
 
 namespace LAMMPS_NS {
 
