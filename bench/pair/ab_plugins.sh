@@ -41,7 +41,7 @@ if [ "$BENCH" = step ]; then
   deck=$ROOT/bench/step/run_step.lmp
   # as bench/bench_step.sh
   vars=(-var data "$data" -var steps "$STEPS" -var stack_file "$ROOT/bench/step/stack_mindlin.lmp" -var replicate 1
-        -var pressure 1e5 -var dt 2.2534e-7)
+        -var pressure 1e5 -var dt 2.2534e-7 -var timer_mode full)
 else
   OUT=$ISOPACK_BUILD_DIR/bench-pair
   data=$OUT/packing.data
