@@ -7,6 +7,7 @@
 
 #include "fix_press_quasistatic.h"
 
+#include "cpu_clones.h"
 #include "pair_gran_hertz_mindlin.h"
 
 #include "atom.h"
@@ -44,6 +45,56 @@ int nonfinite_kinds(const double *x, const double *v, const double *omega, const
     if (!std::isfinite(values[q][0]) || !std::isfinite(values[q][1]) || !std::isfinite(values[q][2])) kinds |= 1 << q;
   return kinds;
 }
+
+// 0 when all n values of the five arrays are finite, else NaN: a - a is 0 for a finite a and NaN for
+// a NaN or an infinity, so the sum is the same in any order and the loop vectorises.
+ISOPACK_BATCH_CLONES
+double nonfinite_marker(const double *__restrict x, const double *__restrict v, const double *__restrict omega,
+                        const double *__restrict f, const double *__restrict torque, int n)
+{
+  double marker = 0.0;
+#pragma omp simd reduction(+ : marker)
+  for (int k = 0; k < n; k++) marker += (x[k] - x[k]) + (v[k] - v[k]) + (omega[k] - omega[k]) + (f[k] - f[k]) +
+      (torque[k] - torque[k]);
+  return marker;
+}
+
+// The largest |value| of finite values: the same in any order.
+ISOPACK_BATCH_CLONES
+double largest_magnitude(const double *__restrict values, int n)
+{
+  double largest = 0.0;
+#pragma omp simd reduction(max : largest)
+  for (int k = 0; k < n; k++) {
+    const double magnitude = std::fabs(values[k]);
+    largest = magnitude > largest ? magnitude : largest;
+  }
+  return largest;
+}
+
+// What the fix sums over its grains, accumulated atom by atom (each sum in the order of the atoms).
+struct AtomSums {
+  double kinetic[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};    // m v v: xx yy zz, then yz xz xy
+  double momentum[3] = {0.0, 0.0, 0.0};
+  double cubed_radii = 0.0, translational = 0.0, rotational = 0.0, mass = 0.0, nonfinite = 0.0;
+
+  void add_kinetic(double m, const double *v)
+  {
+    for (int k = 0; k < 3; k++) kinetic[k] += m * v[k] * v[k];
+    kinetic[3 + isopack::YZ] += m * v[1] * v[2];
+    kinetic[3 + isopack::XZ] += m * v[0] * v[2];
+    kinetic[3 + isopack::XY] += m * v[0] * v[1];
+  }
+  void add_grain(double m, double radius, const double *v, const double *omega)
+  {
+    cubed_radii += radius * radius * radius;
+    const double inertia = SPHERE_INERTIA * m * radius * radius;
+    translational += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    rotational += 0.5 * inertia * (omega[0] * omega[0] + omega[1] * omega[1] + omega[2] * omega[2]);
+    for (int k = 0; k < 3; k++) momentum[k] += m * v[k];
+    mass += m;
+  }
+};
 
 std::string join_tags(const std::vector<tagint> &tags)
 {
@@ -158,22 +209,88 @@ void FixPressQuasistatic::check_time_step()
              dt, largest.value, worst_tags[0], worst_tags[1], details[0], details[1]);
 }
 
-// eq. (5): contact virial from LAMMPS's pressure compute plus the kinetic term of the stored
-// velocities, which are the fluctuations since positions follow the cell affinely.
-void FixPressQuasistatic::measure_stress()
+/* ----------------------------------------------------------------------
+   What measure() needs of the atoms, in one pass, and of the contacts, summed over the ranks by one
+   reduction (and one for the two maxima). Each sum is accumulated in the order of the atoms, as by
+   the separate loops it replaces: the same bits on one rank.
+------------------------------------------------------------------------- */
+
+void FixPressQuasistatic::reduce_step_sums(double *totals, double *largest)
 {
   pressure->compute_vector();
-  double local[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  double **v = atom->v;
-  for (int i = 0; i < atom->nlocal; i++) {
-    const double mass = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
-    for (int k = 0; k < 3; k++) local[k] += mass * v[i][k] * v[i][k];
-    local[3 + isopack::YZ] += mass * v[i][1] * v[i][2];
-    local[3 + isopack::XZ] += mass * v[i][0] * v[i][2];
-    local[3 + isopack::XY] += mass * v[i][0] * v[i][1];
+  double local[STEP_SUMS] = {}, local_max[2] = {0.0, 0.0};
+  int local_kinds = 0;
+  sum_atoms(local, local_max, local_kinds);
+  // the affine stiffness (cell_controller.h) from the overlapping pairs: summed by gran/hertz/mindlin
+  // in its force evaluation of this step, else by a loop over the fix's own list
+  const isopack::AffineStiffnessSums *from_pair =
+      hertz_mindlin ? hertz_mindlin->stiffness_sums_of_step(update->ntimestep) : nullptr;
+  const isopack::AffineStiffnessSums contacts = from_pair ? *from_pair : sum_contacts();
+  for (int k = 0; k < 3; k++) local[STIFFNESS_WEIGHT + k] = contacts.stiffness_weight[k];
+  local[VIRIAL_WEIGHT] = contacts.virial_weight;
+  local[CONTACTS] = contacts.contacts;
+  MPI_Allreduce(local, totals, STEP_SUMS, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(local_max, largest, 2, MPI_DOUBLE, MPI_MAX, world);
+  nonfinite_grains = static_cast<bigint>(totals[NONFINITE]);
+  nonfinite_kinds_all = 0;
+  if (nonfinite_grains > 0) MPI_Allreduce(&local_kinds, &nonfinite_kinds_all, 1, MPI_INT, MPI_BOR, world);
+}
+
+// This rank's sums: the kinetic tensor of eq. (5) over every atom (the stress is the whole cell's),
+// the rest over the group; largest |force| and |torque| component; kinds: what is non-finite. The
+// common case (group all, every value finite) takes loops without tests: the maxima in any order
+// (the same values), the sums atom by atom as in the general loop (the same bits).
+void FixPressQuasistatic::sum_atoms(double *sums, double *largest, int &kinds)
+{
+  const double *x = atom->x[0], *v = atom->v[0], *omega = atom->omega[0], *f = atom->f[0], *torque = atom->torque[0];
+  const double *radius = atom->radius, *rmass = atom->rmass, *type_mass = atom->mass;
+  const int *type = atom->type, *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  local_nonfinite.clear();
+  AtomSums total;
+  double max_force = 0.0, max_torque = 0.0;
+  if (igroup == 0 && nonfinite_marker(x, v, omega, f, torque, 3 * nlocal) == 0.0) {
+    max_force = largest_magnitude(f, 3 * nlocal);
+    max_torque = largest_magnitude(torque, 3 * nlocal);
+    for (int i = 0; i < nlocal; i++) {
+      const double mass = rmass ? rmass[i] : type_mass[type[i]];
+      total.add_kinetic(mass, &v[3 * i]);
+      total.add_grain(mass, radius[i], &v[3 * i], &omega[3 * i]);
+    }
+  } else {
+    for (int i = 0; i < nlocal; i++) {
+      const double mass = rmass ? rmass[i] : type_mass[type[i]];
+      total.add_kinetic(mass, &v[3 * i]);
+      if (!(mask[i] & groupbit)) continue;
+      for (int k = 0; k < 3; k++) {
+        max_force = isopack::max_or_nan(max_force, std::fabs(f[3 * i + k]));
+        max_torque = isopack::max_or_nan(max_torque, std::fabs(torque[3 * i + k]));
+      }
+      const int grain_kinds = nonfinite_kinds(&x[3 * i], &v[3 * i], &omega[3 * i], &f[3 * i], &torque[3 * i]);
+      if (grain_kinds) {
+        kinds |= grain_kinds;
+        total.nonfinite += 1.0;
+        if (local_nonfinite.size() < NAMED_GRAINS) local_nonfinite.push_back(atom->tag[i]);
+      }
+      total.add_grain(mass, radius[i], &v[3 * i], &omega[3 * i]);
+    }
   }
-  double kinetic[6];
-  MPI_Allreduce(local, kinetic, 6, MPI_DOUBLE, MPI_SUM, world);
+  for (int k = 0; k < 6; k++) sums[KINETIC + k] = total.kinetic[k];
+  for (int k = 0; k < 3; k++) sums[MOMENTUM + k] = total.momentum[k];
+  sums[CUBED_RADII] = total.cubed_radii;
+  sums[TRANSLATIONAL] = total.translational;
+  sums[ROTATIONAL] = total.rotational;
+  sums[MASS] = total.mass;
+  sums[NONFINITE] = total.nonfinite;
+  largest[0] = max_force;
+  largest[1] = max_torque;
+}
+
+// eq. (5): contact virial from LAMMPS's pressure compute plus the kinetic term of the stored
+// velocities, which are the fluctuations since positions follow the cell affinely.
+void FixPressQuasistatic::measure_stress(const double *totals)
+{
+  const double *kinetic = &totals[KINETIC];
   const double volume = domain->xprd * domain->yprd * domain->zprd;
   const double kinetic_unit = force->mvv2e * force->nktv2p / volume;
   for (int k = 0; k < 3; k++) {
@@ -186,21 +303,12 @@ void FixPressQuasistatic::measure_stress()
   shear_stress[isopack::XY] = pressure->vector[3] + kinetic[3 + isopack::XY] * kinetic_unit;
 }
 
-// Affine stiffness of the contact network (cell_controller.h) from the overlapping pairs: summed by
-// gran/hertz/mindlin in its force evaluation of this step, else by a loop over the fix's own list.
-void FixPressQuasistatic::measure_contacts()
+void FixPressQuasistatic::measure_contacts(const double *totals)
 {
-  const isopack::AffineStiffnessSums *from_pair =
-      hertz_mindlin ? hertz_mindlin->stiffness_sums_of_step(update->ntimestep) : nullptr;
-  const isopack::AffineStiffnessSums sums = from_pair ? *from_pair : sum_contacts();
-  const double local[5] = {sums.stiffness_weight[0], sums.stiffness_weight[1], sums.stiffness_weight[2],
-                           sums.virial_weight, sums.contacts};
-  double total[5];
-  MPI_Allreduce(local, total, 5, MPI_DOUBLE, MPI_SUM, world);
   isopack::AffineStiffnessSums global;
-  for (int k = 0; k < 3; k++) global.stiffness_weight[k] = total[k];
-  global.virial_weight = total[3];
-  global.contacts = total[4];
+  for (int k = 0; k < 3; k++) global.stiffness_weight[k] = totals[STIFFNESS_WEIGHT + k];
+  global.virial_weight = totals[VIRIAL_WEIGHT];
+  global.contacts = totals[CONTACTS];
   const double trace = contact_stress[0] + contact_stress[1] + contact_stress[2];
   isopack::affine_stiffness(global, trace, stiffness);
   // z = 2 N_c / n over the group, as every other entry; the cell's stiffness above is that of
@@ -260,53 +368,11 @@ double FixPressQuasistatic::count_group_contacts() const
   return contacts;
 }
 
-void FixPressQuasistatic::measure_solid_fraction()
-{
-  double local = 0.0;
-  for (int i = 0; i < atom->nlocal; i++)
-    if (atom->mask[i] & groupbit) local += atom->radius[i] * atom->radius[i] * atom->radius[i];
-  double total;
-  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
-  solid_fraction = 4.0 * MathConst::MY_PI / 3.0 * total / (domain->xprd * domain->yprd * domain->zprd);
-}
-
-isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &translational_energy,
+isopack::PackingMeasurement FixPressQuasistatic::measure_grains(const double *totals, const double *largest,
+                                                                double &translational_energy,
                                                                 double &rotational_energy)
 {
-  double **f = atom->f, **torque = atom->torque, **v = atom->v, **omega = atom->omega, **x = atom->x;
-  double local_max[2] = {0.0, 0.0};
-  // translational, rotational, momentum (3), mass, grains with a non-finite value
-  double local_sums[7] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  int local_kinds = 0;
-  local_nonfinite.clear();
-  for (int i = 0; i < atom->nlocal; i++) {
-    if (!(atom->mask[i] & groupbit)) continue;
-    const double mass = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
-    const double inertia = SPHERE_INERTIA * mass * atom->radius[i] * atom->radius[i];
-    for (int k = 0; k < 3; k++) {
-      local_max[0] = isopack::max_or_nan(local_max[0], std::fabs(f[i][k]));
-      local_max[1] = isopack::max_or_nan(local_max[1], std::fabs(torque[i][k]));
-    }
-    const int kinds = nonfinite_kinds(x[i], v[i], omega[i], f[i], torque[i]);
-    if (kinds) {
-      local_kinds |= kinds;
-      local_sums[6] += 1.0;
-      if (local_nonfinite.size() < NAMED_GRAINS) local_nonfinite.push_back(atom->tag[i]);
-    }
-    const double translational = 0.5 * mass * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
-    const double rotational =
-        0.5 * inertia * (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2]);
-    local_sums[0] += translational;
-    local_sums[1] += rotational;
-    for (int k = 0; k < 3; k++) local_sums[2 + k] += mass * v[i][k];
-    local_sums[5] += mass;
-  }
-  double global_max[2], sums[7];
-  MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
-  MPI_Allreduce(local_sums, sums, 7, MPI_DOUBLE, MPI_SUM, world);
-  nonfinite_grains = static_cast<bigint>(sums[6]);
-  nonfinite_kinds_all = 0;
-  if (nonfinite_grains > 0) MPI_Allreduce(&local_kinds, &nonfinite_kinds_all, 1, MPI_INT, MPI_BOR, world);
+  const double *sums = &totals[TRANSLATIONAL];    // translational, rotational, momentum (3), mass
   const double mvv2e = force->mvv2e;
   // A uniform translation of the periodic packing is no departure from equilibrium, and it never
   // decays (momentum is conserved): the energy is that of the motion relative to the centre of mass.
@@ -314,8 +380,8 @@ isopack::PackingMeasurement FixPressQuasistatic::measure_grains(double &translat
   const double energy[2] = {std::max(sums[0] - 0.5 * momentum_sq / sums[5], 0.0), sums[1]};
 
   isopack::PackingMeasurement m;
-  m.max_force = global_max[0];
-  m.max_moment = global_max[1];
+  m.max_force = largest[0];
+  m.max_moment = largest[1];
   for (int k = 0; k < 3; k++) {
     m.stress[k] = stress[k];
     m.target[k] = target_now[k];

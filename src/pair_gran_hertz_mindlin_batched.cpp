@@ -32,18 +32,83 @@ void evaluate_batch(ContactBatch *__restrict b, int n, const BatchParameters &p)
 
 // Forces, torques and history of a batch to the atoms and the contacts, in gather order. A free
 // function with restrict pointers and no calls: the compiler need not reload the batch after every
-// store to f.
+// store to f. The pairs of one atom i follow each other (LAMMPS's half list is by i): its force and
+// torque are summed in registers while i stays, and stored when it changes, which spares a chain of
+// store, reload and add through memory from one contact to the next. The additions are those of
+// add_pair_loads in the same order (i is never the j of its own pairs): the same bits.
 void scatter_batch(const ContactBatch *__restrict b, int count, double *__restrict f, double *__restrict torque,
                    int nlocal, int newton_pair)
 {
+  if (count == 0) return;
+  int current = b->atoms[0][0];
+  double force_i[3], torque_i[3];
+  for (int d = 0; d < 3; d++) {
+    force_i[d] = f[3 * current + d];
+    torque_i[d] = torque[3 * current + d];
+  }
   for (int k = 0; k < count; k++) {
     const int i = b->atoms[k][0], j = b->atoms[k][1];
     b->store_history(k, b->history_location[k]);
+    if (i != current) {
+      for (int d = 0; d < 3; d++) {
+        f[3 * current + d] = force_i[d];
+        torque[3 * current + d] = torque_i[d];
+        force_i[d] = f[3 * i + d];
+        torque_i[d] = torque[3 * i + d];
+      }
+      current = i;
+    }
     const double force_on_i[3] = {b->fx[k], b->fy[k], b->fz[k]};
     const double torque_on_i[3] = {b->tix[k], b->tiy[k], b->tiz[k]};
     const double torque_on_j[3] = {b->tjx[k], b->tjy[k], b->tjz[k]};
-    add_pair_loads(f, torque, i, j, newton_pair || j < nlocal, force_on_i, torque_on_i, torque_on_j);
+    for (int d = 0; d < 3; d++) {
+      force_i[d] += force_on_i[d];
+      torque_i[d] += torque_on_i[d];
+    }
+    if (!(newton_pair || j < nlocal)) continue;    // with newton off, a ghost j gets nothing (add_pair_loads)
+    for (int d = 0; d < 3; d++) {
+      f[3 * j + d] -= force_on_i[d];
+      torque[3 * j + d] += torque_on_j[d];
+    }
   }
+  for (int d = 0; d < 3; d++) {
+    f[3 * current + d] = force_i[d];
+    torque[3 * current + d] = torque_i[d];
+  }
+}
+
+// The cell fix's stiffness sums (cell_controller.h) of a batch: the terms in a loop the compiler
+// vectorises, then their additions contact by contact in gather order, as the scalar loop adds them
+// (the same bits). A contact with a ghost j and newton off is counted by the rank of the lower tag.
+ISOPACK_BATCH_CLONES
+void add_batch_stiffness(const ContactBatch *__restrict b, int count, isopack::AffineStiffnessSums &sums,
+                         const tagint *tag, int nlocal, int newton_pair)
+{
+  using Sums = isopack::AffineStiffnessSums;
+  double terms[4][BATCH];
+  for (int k = 0; k < count; k++) {
+    const double weighted_radius = 1.0 * b->contact_radius[k];    // weight 1, as add_contact_radius's default
+    terms[0][k] = Sums::stiffness_term(weighted_radius, b->distance[k], b->nx[k]);
+    terms[1][k] = Sums::stiffness_term(weighted_radius, b->distance[k], b->ny[k]);
+    terms[2][k] = Sums::stiffness_term(weighted_radius, b->distance[k], b->nz[k]);
+    terms[3][k] = Sums::virial_term(weighted_radius, b->overlap[k], b->distance[k]);
+  }
+  double x = sums.stiffness_weight[0], y = sums.stiffness_weight[1], z = sums.stiffness_weight[2];
+  double virial = sums.virial_weight, contacts = sums.contacts;
+  for (int k = 0; k < count; k++) {
+    const int i = b->atoms[k][0], j = b->atoms[k][1];
+    if (!(newton_pair || j < nlocal || tag[i] < tag[j])) continue;
+    x += terms[0][k];
+    y += terms[1][k];
+    z += terms[2][k];
+    virial += terms[3][k];
+    contacts += 1.0;
+  }
+  sums.stiffness_weight[0] = x;
+  sums.stiffness_weight[1] = y;
+  sums.stiffness_weight[2] = z;
+  sums.virial_weight = virial;
+  sums.contacts = contacts;
 }
 }    // namespace
 
@@ -126,22 +191,16 @@ void PairGranHertzMindlin::flush_batch(int count, int eflag)
   evaluate_batch(&b, count, *batch_parameters);
   scatter_batch(&b, count, atom->f[0], atom->torque[0], atom->nlocal, force->newton_pair);
   // after the scatter, in the same order: the sums are the scalar loop's
-  if (sum_stiffness || evflag)
+  if (sum_stiffness) add_batch_stiffness(&b, count, *stiffness_sums, atom->tag, atom->nlocal, force->newton_pair);
+  if (evflag)
     for (int k = 0; k < count; k++) tally_batch_entry(k, eflag);
 }
 
+// Energy and virial of one contact (the steps that ask for them: thermo, a compute's, ...).
 void PairGranHertzMindlin::tally_batch_entry(int k, int eflag)
 {
   const ContactBatch &b = *batch;
   const int i = b.atoms[k][0], j = b.atoms[k][1];
-  const int nlocal = atom->nlocal;
-  const int newton_pair = force->newton_pair;
-  const tagint *tag = atom->tag;
-  if (sum_stiffness && (newton_pair || j < nlocal || tag[i] < tag[j])) {
-    const double normal[3] = {b.nx[k], b.ny[k], b.nz[k]};
-    stiffness_sums->add_contact_radius(b.contact_radius[k], b.overlap[k], b.distance[k], normal);
-  }
-  if (!evflag) return;
   double energy = 0.0;
   if (eflag) {
     isopack::ContactForce contact;
@@ -150,6 +209,6 @@ void PairGranHertzMindlin::tally_batch_entry(int k, int eflag)
     contact.tangential_stiffness = b.history[k][3];
     energy = isopack::contact_energy(contact, b.overlap[k]);
   }
-  ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, b.fx[k], b.fy[k], b.fz[k], b.separation[k][0],
+  ev_tally_xyz(i, j, atom->nlocal, force->newton_pair, energy, 0.0, b.fx[k], b.fy[k], b.fz[k], b.separation[k][0],
                b.separation[k][1], b.separation[k][2]);
 }
