@@ -20,11 +20,11 @@ import os
 import sys
 
 from . import drivers, runner
-from .cycles import format_average, format_samples
+from ..measure.cycles import format_average, format_samples
 from .jobs import Job, protocol_seed
 from .progress import Progress
-from .readers import read_summary
-from .reference import TABLE_COLUMNS, TABLE_I
+from ..io.readers import read_summary
+from ..reference import TABLE_COLUMNS, TABLE_I
 
 DIGITS = {"phi": 4, "zstar": 3, "x0": 1, "Z2": 2, "M1": 3, "M2": 3}
 SCALE = {"x0": 100.0}

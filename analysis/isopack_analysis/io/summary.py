@@ -5,7 +5,7 @@ import os
 import re
 import sys
 
-from . import AnalysisError
+from .. import AnalysisError
 
 SUMMARY_COLUMNS = ("series sample leg P kappa phi z zstar x0 Z2 M1 M2 wtilde meanN steps wall_s equilibrated "
                    "state Z53 Z53t sliding P_eq7 E nu mu diameter density broken_steps start_equilibrated").split()

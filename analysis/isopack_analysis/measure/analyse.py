@@ -9,13 +9,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import AnalysisError
+from .. import AnalysisError
 from .cycles import branches, pair_set
 from .metrics import force_carrying, rattler_mask, state_metrics
 from .moduli import MODULI_METRICS, STIFFNESS_COMPONENTS, state_moduli
 from .rattlers import TOUCH_TOLERANCE, push_rattlers
-from .readers import read_summary, state_paths
-from .state import Grains, Material, load_state
+from ..io.readers import read_summary, state_paths
+from ..io.state import Grains, Material, load_state
 from .structure import gap_coordination, pair_correlation, pair_gaps
 
 GAP_RANGE = 0.15         # z(h) for 0 <= h <= GAP_RANGE a

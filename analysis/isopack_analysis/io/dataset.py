@@ -18,11 +18,11 @@ import socket
 import sys
 import time
 
-from . import AnalysisError
-from .analyse import (compact_path, frictional_samples, make_gap_grid, prediction_references, sample_of,
+from .. import AnalysisError
+from ..measure.analyse import (compact_path, frictional_samples, make_gap_grid, prediction_references, sample_of,
                       state_result, summary_rows, write_compact)
-from .landmarks import cycle_ends, unequilibrated_starts
-from .paths import git_commit
+from ..report.landmarks import cycle_ends, unequilibrated_starts
+from ..campaign.paths import git_commit
 from .readers import read_summary
 from .summary import stem_key
 

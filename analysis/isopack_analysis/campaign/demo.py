@@ -13,7 +13,7 @@ import sys
 
 from . import drivers, runner
 from .jobs import Job, protocol_seed, set_path
-from .summary import PATH_NAMES
+from ..io.summary import PATH_NAMES
 from .paths import root_dir
 from .progress import Progress
 

@@ -10,13 +10,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import AnalysisError
+from .. import AnalysisError
 from .cycles import format_average, pressure_key, sample_average
 from .fabric import fabric_of_state
 from .metrics import FORCE_TOLERANCE, coordination, force_carrying, solid_fraction
-from .readers import CONTACT_REQUIRED, GRAIN_REQUIRED, read_dump, state_paths
-from .state import contacts_from_snapshot, grains_from_snapshot
-from .summary import PATH_NAMES, PATHS_COLUMNS, PATHS_FILE
+from ..io.readers import CONTACT_REQUIRED, GRAIN_REQUIRED, read_dump, state_paths
+from ..io.state import contacts_from_snapshot, grains_from_snapshot
+from ..io.summary import PATH_NAMES, PATHS_COLUMNS, PATHS_FILE
 
 TEXT_COLUMNS = ("series", "path", "state")
 INTEGER_COLUMNS = ("sample", "index", "steps", "tested", "equilibrated")

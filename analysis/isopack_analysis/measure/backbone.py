@@ -18,11 +18,11 @@ import sys
 
 import numpy as np
 
-from . import AnalysisError
+from .. import AnalysisError
 from .cycles import sample_average
 from .metrics import FORCE_TOLERANCE, force_carrying, hertz_normal_force
-from .readers import read_summary, state_paths
-from .state import Grains, Material, load_state
+from ..io.readers import read_summary, state_paths
+from ..io.state import Grains, Material, load_state
 from .structure import pair_gaps
 
 

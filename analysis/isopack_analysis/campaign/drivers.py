@@ -8,15 +8,16 @@ import shlex
 import subprocess
 import sys
 
-from . import AnalysisError, runlock, runrecord
+from .. import AnalysisError
+from . import runlock, runrecord
 from .jobs import MIN_BEADS
 from .launch import RunError
-from .landmarks import comparison_with_paper
+from ..report.landmarks import comparison_with_paper
 from .paths import python_env, root_dir
-from .readers import read_summary
+from ..io.readers import read_summary
 from .runner import job_problems
-from .stress_paths import has_paths, oedometric_table, path_table, read_curves, read_paths
-from .summary import PATH_NAMES
+from ..measure.stress_paths import has_paths, oedometric_table, path_table, read_curves, read_paths
+from ..io.summary import PATH_NAMES
 
 
 def parse_driver_arguments(parser, argv):

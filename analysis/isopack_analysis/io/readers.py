@@ -6,7 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import AnalysisError, statefiles
+from .. import AnalysisError
+from . import statefiles
 
 SUMMARY_REQUIRED = ["series", "sample", "leg", "P", "state", "E", "nu"]
 SUMMARY_TEXT_COLUMNS = {"series", "leg", "state"}

@@ -23,10 +23,11 @@ import os
 import subprocess
 import time
 
-from . import AnalysisError, deckvars
+from .. import AnalysisError
+from . import deckvars
 from .jobs import cycle_pressures
 from .paths import deck_dir, git_commit, root_dir
-from .summary import SUMMARY_COLUMNS, read_rows
+from ..io.summary import SUMMARY_COLUMNS, read_rows
 
 RECORD = "run.json"
 FORMAT = 1

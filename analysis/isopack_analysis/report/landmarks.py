@@ -5,9 +5,9 @@ import math
 
 import numpy as np
 
-from .cycles import format_samples
-from .reference import CYCLE, TABLE_COLUMNS, TABLE_I
-from .summary import STEM
+from ..measure.cycles import format_samples
+from ..reference import CYCLE, TABLE_COLUMNS, TABLE_I
+from ..io.summary import STEM
 
 DIGITS = {"phi": 4, "zstar": 3, "x0": 3, "Z2": 2, "M1": 3, "M2": 3}
 WIDTHS = (22, 20, 20, 14, 14, 14)    # of the columns TABLE_COLUMNS

@@ -6,7 +6,7 @@ analysis/ on the Python path (`eval "$(./isopack env)"` puts it there; python_en
 import os
 import subprocess
 
-PACKAGE_PARENT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))    # analysis/
+PACKAGE_PARENT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))    # analysis/
 CHECKOUT = os.path.dirname(PACKAGE_PARENT)                                      # the checkout this package is in
 
 

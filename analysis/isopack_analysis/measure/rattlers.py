@@ -12,8 +12,8 @@ following ones (inter-rattler contacts are possible, as in the paper).
 """
 import numpy as np
 
-from . import AnalysisError
-from .state import wrap
+from .. import AnalysisError
+from ..io.state import wrap
 
 TOUCH_TOLERANCE = 1e-9    # gaps below this fraction of the mean diameter are contacts
 MAX_ATTEMPTS = 50

@@ -9,9 +9,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt    # noqa: E402
 import numpy as np                 # noqa: E402
 
-from . import curves               # noqa: E402
-from .reference import TABLE_I     # noqa: E402
-from .structure import rescaled_gap    # noqa: E402
+from ..measure import curves       # noqa: E402
+from ..reference import TABLE_I     # noqa: E402
+from ..measure.structure import rescaled_gap    # noqa: E402
 
 STYLE = {"A": ("tab:red", "x"), "B": ("tab:blue", "*"), "C": ("black", "s"), "D": ("tab:green", "s"),
          "A0": ("tab:red", "o")}

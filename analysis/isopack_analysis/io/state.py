@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import AnalysisError
+from .. import AnalysisError
 from .readers import read_state
 
 

@@ -5,13 +5,13 @@ import argparse
 import os
 import sys
 
-from . import AnalysisError
-from .analyse import analyse_runs
-from .figures import FIGURES
-from .report import write_paths_report, write_report
-from .path_report import paths_analysis
-from .stress_paths import DEFAULT_WINDOW, paths_only
-from .tables import checks, energy_rows, write_states, write_table_one
+from .. import AnalysisError
+from ..measure.analyse import analyse_runs
+from ..report.figures import FIGURES
+from ..report.report import write_paths_report, write_report
+from ..report.path_report import paths_analysis
+from ..measure.stress_paths import DEFAULT_WINDOW, paths_only
+from ..report.tables import checks, energy_rows, write_states, write_table_one
 
 
 def parse(argv):

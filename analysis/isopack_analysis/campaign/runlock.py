@@ -11,7 +11,7 @@ import os
 import socket
 import time
 
-from . import AnalysisError
+from .. import AnalysisError
 
 LOCK = "run.lock"
 _held = {}    # run directory (real path) -> open lock file, in this process

@@ -5,7 +5,7 @@ this module and not on each other."""
 import math
 from dataclasses import dataclass, field
 
-from .reference import TABLE_I
+from ..reference import TABLE_I
 
 # The fewest beads of a job: with fewer, the periodic cell is less than two diameters across at
 # jamming (n pi a^3 / 6 / 0.64 < (2 a)^3), where a bead touches its own images and the assembly never

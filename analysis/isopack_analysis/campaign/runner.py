@@ -17,7 +17,7 @@ from concurrent.futures import ThreadPoolExecutor
 from . import deckvars, runlock, runrecord
 from .jobs import MIN_BEADS, job_decks
 from .launch import RunError, run_deck, snapshot_decks
-from .summary import rebuild_paths, rebuild_summary
+from ..io.summary import rebuild_paths, rebuild_summary
 
 
 def run_job(job, run_dir, progress, ranks=1, common=None, decks=None):

@@ -5,11 +5,11 @@ import os
 
 import numpy as np
 
-from . import curves
-from .cycles import format_average, sample_average
-from .dataset import MODULI_COLUMNS, moduli_columns, read_table, write_table
-from .moduli import MODULI_METRICS, STIFFNESS_COMPONENTS
-from .reference import ASSEMBLING, TABLE_COLUMNS, TABLE_I
+from ..measure import curves
+from ..measure.cycles import format_average, sample_average
+from ..io.dataset import MODULI_COLUMNS, moduli_columns, read_table, write_table
+from ..measure.moduli import MODULI_METRICS, STIFFNESS_COMPONENTS
+from ..reference import ASSEMBLING, TABLE_COLUMNS, TABLE_I
 
 PERCENT = {"x0"}
 SUMMARY_COMPARED = ["phi", "z", "zstar", "x0", "Z2", "M1", "M2", "wtilde", "meanN", "Z53", "Z53t", "P_eq7"]

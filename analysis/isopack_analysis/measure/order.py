@@ -16,7 +16,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 from scipy.special import sph_harm
 
-from . import AnalysisError
+from .. import AnalysisError
 
 NEIGHBOURS = 12          # nearest neighbours per grain (a cut-off radius makes q_l depend on it)
 BOND_THRESHOLD = 0.7     # ten Wolde: a bond is crystal-like when d6(i, j) > 0.7 ...
@@ -86,8 +86,8 @@ def order_parameters(grains):
 
 
 def main(argv=None):
-    from .readers import read_summary
-    from .state import load_state
+    from ..io.readers import read_summary
+    from ..io.state import load_state
     parser = argparse.ArgumentParser(prog="python3 -m isopack_analysis.order", description=__doc__.split("\n\n")[0])
     parser.add_argument("run_dir")
     parser.add_argument("states", nargs="*", help="state names (default: all of summary.tsv)")

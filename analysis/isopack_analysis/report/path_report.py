@@ -8,9 +8,9 @@ import argparse
 import os
 import sys
 
-from . import AnalysisError
+from .. import AnalysisError
 from .path_figures import save_path_figures
-from .stress_paths import DEFAULT_WINDOW, PATHS_FILE, dump_check, read_curves, read_paths, report_section
+from ..measure.stress_paths import DEFAULT_WINDOW, PATHS_FILE, dump_check, read_curves, read_paths, report_section
 
 
 def paths_analysis(run_dirs, out_dir, window=DEFAULT_WINDOW):

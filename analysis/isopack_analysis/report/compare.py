@@ -27,10 +27,10 @@ import sys
 
 import numpy as np
 
-from .cycles import sample_average
+from ..measure.cycles import sample_average
 from .landmarks import complete_cycles
-from .readers import read_dump, read_summary, state_paths
-from .summary import STEM
+from ..io.readers import read_dump, read_summary, state_paths
+from ..io.summary import STEM
 
 QUANTITIES = ("phi", "zstar", "x0", "Z2", "M1", "M2")
 DIGITS = {"phi": 5, "zstar": 3, "x0": 4, "Z2": 3, "M1": 4, "M2": 4, "dphi": 6, "steps": 0}

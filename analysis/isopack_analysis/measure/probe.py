@@ -17,10 +17,10 @@ import sys
 
 import numpy as np
 
-from . import AnalysisError
+from .. import AnalysisError
 from .moduli import contact_network, stiffness
-from .readers import read_dump, GRAIN_REQUIRED, CONTACT_REQUIRED
-from .state import Material, contacts_from_snapshot, grains_from_snapshot
+from ..io.readers import read_dump, GRAIN_REQUIRED, CONTACT_REQUIRED
+from ..io.state import Material, contacts_from_snapshot, grains_from_snapshot
 
 STRESS_COLUMNS = ("pxx", "pyy", "pzz", "pyz", "pxz", "pxy")    # Voigt order; LAMMPS's sign: compression > 0
 STRAIN_COLUMNS = ("exx", "eyy", "ezz")
