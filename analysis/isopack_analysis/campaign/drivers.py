@@ -16,7 +16,9 @@ from ..report.landmarks import comparison_with_paper
 from .paths import python_env, root_dir
 from ..io.readers import read_summary
 from .runner import job_problems
-from ..measure.stress_paths import has_paths, oedometric_table, path_table, read_curves, read_paths
+from ..io.paths_table import has_paths, read_paths
+from ..measure.stress_paths import read_curves
+from ..report.path_tables import oedometric_table, path_table
 from ..io.summary import PATH_NAMES
 
 

@@ -1,16 +1,15 @@
 # SPDX-License-Identifier: GPL-2.0-only
 """Reference datasets: runs kept in a compact, committable form (doc/analysis.md, "Reference datasets").
 
-    /usr/bin/python3 -m isopack_analysis.dataset export RUN_DIR... DEST [--series NAME...] [--seed N]
+    isopack-analysis dataset export RUN_DIR... DEST [--series NAME...] [--seed N]
 
 DEST receives the runs' summary.tsv rows (merged with the rows already there, a row of the same state
 replaced), one states/<stem>.npz per state (what the analysis computed from the dumps:
-analyse.write_compact) and jobs.tsv (one row per series-sample). `python3 -m isopack_analysis DEST` then
+analyse.write_compact) and jobs.tsv (one row per series-sample). `isopack-analysis report DEST` then
 analyses DEST as it would the runs. Jobs finished at different times or on other machines are added
 one export at a time.
 """
 import argparse
-import csv
 import json
 import os
 import platform
@@ -19,17 +18,13 @@ import sys
 import time
 
 from .. import AnalysisError
+from ..io.dataset import JOB_COLUMNS, TABLE_BEGIN, TABLE_END, dataset_bytes, moduli_columns, read_table, write_table
+from ..io.readers import read_summary
+from ..io.summary import stem_key
 from ..measure.analyse import (compact_path, frictional_samples, make_gap_grid, prediction_references, sample_of,
-                      state_result, summary_rows, write_compact)
+                               state_result, summary_rows, write_compact)
 from ..report.landmarks import cycle_ends, unequilibrated_starts
-from ..campaign.paths import git_commit
-from .readers import read_summary
-from .summary import stem_key
-
-MODULI_COLUMNS = ("B", "G", "BV", "GV")     # summary.tsv columns the analysis adds (doc/moduli.md)
-JOB_COLUMNS = ["series", "sample", "states", "steps", "wall_s", "commit", "host", "cpu", "exported", "command"]
-TABLE_BEGIN = "<!-- jobs table: python3 -m isopack_analysis.dataset jobs DEST writes what follows -->"
-TABLE_END = "<!-- end of the jobs table -->"
+from .paths import git_commit
 
 
 def export(run_dirs, dest, series=None, seed=1, jobs=None):
@@ -54,11 +49,6 @@ def export(run_dirs, dest, series=None, seed=1, jobs=None):
     jobs = {(text["series"], text["sample"]): run_dir for run_dir, _, text in rows}
     _write_jobs(dest, kept, jobs)
     return len(rows), replaced
-
-
-def moduli_columns(metrics):
-    """The summary.tsv cells of the elastic moduli (doc/moduli.md), as text."""
-    return {name: f"{metrics.get(name, float('nan')):.10g}" for name in MODULI_COLUMNS}
 
 
 def _refuse_own_run(run_dirs, dest):
@@ -195,30 +185,8 @@ def cpu_model():
     return platform.processor() or "unknown"
 
 
-def read_table(path):
-    """A tab-separated table as (header, rows of text); ([], []) when there is none yet."""
-    if not os.path.isfile(path):
-        return [], []
-    with open(path, newline="") as handle:
-        reader = csv.DictReader(handle, delimiter="\t")
-        return list(reader.fieldnames or []), list(reader)
-
-
-def write_table(path, header, rows):
-    temporary = path + ".tmp"
-    with open(temporary, "w", newline="") as out:
-        writer = csv.DictWriter(out, header, restval="nan", delimiter="\t", lineterminator="\n")
-        writer.writeheader()
-        writer.writerows(rows)
-    os.replace(temporary, path)
-
-
-def dataset_bytes(dest):
-    return sum(os.path.getsize(os.path.join(folder, name)) for folder, _, names in os.walk(dest) for name in names)
-
-
 def parse(argv):
-    parser = argparse.ArgumentParser(prog="isopack_analysis.dataset",
+    parser = argparse.ArgumentParser(prog="isopack-analysis dataset",
                                      description="Reference datasets (doc/analysis.md).")
     commands = parser.add_subparsers(dest="command", required=True)
     export_command = commands.add_parser("export", help="add runs' states to a dataset directory",

@@ -20,14 +20,12 @@ import os
 import sys
 
 from . import drivers, runner
-from ..measure.cycles import format_average, format_samples
 from .jobs import Job, protocol_seed
 from .progress import Progress
 from ..io.readers import read_summary
 from ..reference import TABLE_COLUMNS, TABLE_I
+from ..report.formatting import quantity_cell, quantity_samples
 
-DIGITS = {"phi": 4, "zstar": 3, "x0": 1, "Z2": 2, "M1": 3, "M2": 3}
-SCALE = {"x0": 100.0}
 
 
 def parse_variant(text):
@@ -81,7 +79,7 @@ def variant_jobs(series, n, samples, variables, dense_dir=None):
 
 
 def _cell(values, column):
-    return format_samples(values, DIGITS[column], SCALE.get(column, 1.0))
+    return quantity_samples(values, column)
 
 
 def table(series, variants, out_dir):
@@ -97,7 +95,7 @@ def table(series, variants, out_dir):
         settled = "yes" if rows and all(row["equilibrated"] == 1.0 for row in rows) else "no"
         name = ", ".join(f"{k} = {v}" for k, v in variables.items()) or "default"
         lines.append(f"| {name} | {len(rows)} | " + " | ".join(cells) + f" | {steps} | {settled} |")
-    cells = [format_average(*TABLE_I[series][column], DIGITS[column], SCALE.get(column, 1.0)) for column in TABLE_COLUMNS]
+    cells = [quantity_cell(column, *TABLE_I[series][column]) for column in TABLE_COLUMNS]
     lines.append("| paper II | 5 | " + " | ".join(cells) + " | | |")
     return lines
 

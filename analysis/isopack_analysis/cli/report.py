@@ -10,7 +10,8 @@ from ..measure.analyse import analyse_runs
 from ..report.figures import FIGURES
 from ..report.report import write_paths_report, write_report
 from ..report.path_report import paths_analysis
-from ..measure.stress_paths import DEFAULT_WINDOW, paths_only
+from ..io.paths_table import paths_only
+from ..measure.stress_paths import DEFAULT_WINDOW
 from ..report.tables import checks, energy_rows, write_states, write_table_one
 
 

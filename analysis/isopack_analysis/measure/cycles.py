@@ -109,19 +109,3 @@ def sample_average(values):
         return float("nan"), float("nan")
     spread = float(np.std(values, ddof=1)) if len(values) > 1 else 0.0
     return float(np.mean(values)), spread
-
-
-def format_average(mean, std, digits, scale=1.0):
-    """'mean ± std' at `digits` decimals after multiplying by `scale`; the mean alone when std is None
-    (or not finite), '-' without a mean."""
-    if mean is None or not np.isfinite(mean):
-        return "-"
-    text = f"{mean * scale:.{digits}f}"
-    return text + (f" ± {std * scale:.{digits}f}" if std is not None and np.isfinite(std) else "")
-
-
-def format_samples(values, digits, scale=1.0):
-    """The average over samples as the drivers print it: mean ± sd, the mean alone for one sample."""
-    mean, std = sample_average(values)
-    single = np.count_nonzero(np.isfinite(np.asarray(values, float))) == 1
-    return format_average(mean, None if single else std, digits, scale)

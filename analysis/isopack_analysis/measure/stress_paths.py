@@ -1,89 +1,28 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""Stress paths run from recorded isotropic states (doc/analysis.md, "Stress paths"): RUN/paths.tsv read
-into curves, the peak and critical-state measures, friction and dilatancy angles, K0 and Jaky's law,
-the report section's tables, and the stress and Phi of a recorded state recomputed from its dumps.
-The figures are path_figures', the report and the command line path_report's.
+"""Stress paths run from recorded isotropic states (doc/analysis.md, "Stress paths"): the rows of RUN/paths.tsv
+(io.paths_table) as curves, the peak and critical-state measures, friction and dilatancy angles, K0 and
+Jaky's law, and the stress and Phi of a recorded state recomputed from its dumps. The tables are
+report.path_tables', the figures report.path_figures', the report report.path_report's.
 """
-import csv
 import os
 from dataclasses import dataclass
 
 import numpy as np
 
 from .. import AnalysisError
-from .cycles import format_average, pressure_key, sample_average
+from .cycles import pressure_key, sample_average
 from .fabric import fabric_of_state
 from .metrics import FORCE_TOLERANCE, coordination, force_carrying, solid_fraction
 from ..io.readers import CONTACT_REQUIRED, GRAIN_REQUIRED, read_dump, state_paths
 from ..io.state import contacts_from_snapshot, grains_from_snapshot
-from ..io.summary import PATH_NAMES, PATHS_COLUMNS, PATHS_FILE
+from ..io.paths_table import read_paths
+from ..io.summary import PATHS_COLUMNS
 
-TEXT_COLUMNS = ("series", "path", "state")
-INTEGER_COLUMNS = ("sample", "index", "steps", "tested", "equilibrated")
 STRESS_COMPONENTS = ("xx", "yy", "zz", "yz", "xz", "xy")          # Voigt order of paths.tsv
 VOIGT_INDICES = ((0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1))  # sigma_ab = sum r_a F_b (LAMMPS's virial)
 DEFAULT_WINDOW = 1.0 / 3.0       # the critical state: the last third of the strain range
 STRAIN_OF_PATH = {"triaxial": "strain_z", "shear": "gamma_xy"}
-FIGURE_STEMS = {"triaxial": "paths_triaxial", "shear": "paths_shear", "oedometric": "paths_oedometric"}
 
-
-# ---------------------------------------------------------------- reading paths.tsv
-
-def paths_file(run_dir):
-    return os.path.join(run_dir, PATHS_FILE)
-
-
-def has_paths(run_dir):
-    return os.path.isfile(paths_file(run_dir))
-
-
-def paths_only(run_dir):
-    """A run directory of stress paths alone: paths.tsv and no summary.tsv (nothing for analyse_runs)."""
-    return has_paths(run_dir) and not os.path.isfile(os.path.join(run_dir, "summary.tsv"))
-
-
-def read_paths(run_dir):
-    """Rows of RUN/paths.tsv as dicts of typed values (str, int or float), in file order; [] when the run
-    has no paths.tsv. A header other than PATHS_COLUMNS, a row of another length, a value that is not
-    a number or an unknown path name stops with the file and line."""
-    path = paths_file(run_dir)
-    if not os.path.isfile(path):
-        return []
-    with open(path, newline="") as handle:
-        lines = list(csv.reader(handle, delimiter="\t"))
-    if not lines or tuple(name.strip() for name in lines[0]) != PATHS_COLUMNS:
-        found = " ".join(lines[0]) if lines else "an empty file"
-        raise AnalysisError(f"{path}:1: header is not the paths.tsv columns of doc/data-formats.md "
-                            f"(expected '{' '.join(PATHS_COLUMNS[:6])} ...', {len(PATHS_COLUMNS)} columns; "
-                            f"found '{found[:80]}')")
-    return [_typed_path_row(fields, path, number) for number, fields in enumerate(lines[1:], start=2) if fields]
-
-
-def _typed_path_row(fields, path, line_number):
-    if len(fields) != len(PATHS_COLUMNS):
-        raise AnalysisError(f"{path}:{line_number}: {len(fields)} fields, the header has {len(PATHS_COLUMNS)} "
-                            "(a torn or malformed row)")
-    row = {}
-    for name, text in zip(PATHS_COLUMNS, (field.strip() for field in fields)):
-        row[name] = text if name in TEXT_COLUMNS else _number(text, name, path, line_number)
-    if row["path"] not in PATH_NAMES:
-        raise AnalysisError(f"{path}:{line_number}: path '{row['path']}', expected one of {', '.join(PATH_NAMES)}")
-    return row
-
-
-def _number(text, name, path, line_number):
-    try:
-        value = float(text) if text not in ("", "nan", "NA") else float("nan")
-    except ValueError:
-        raise AnalysisError(f"{path}:{line_number}: column '{name}' holds '{text}', expected a number")
-    if name in INTEGER_COLUMNS:
-        if not float(value).is_integer():
-            raise AnalysisError(f"{path}:{line_number}: column '{name}' holds '{text}', expected an integer")
-        return int(value)
-    return value
-
-
-# ---------------------------------------------------------------- curves
 
 @dataclass
 class Curve:
@@ -373,96 +312,3 @@ def dump_check(rows, run_dir):
     return (stress_error, phi_error, checked) if checked else None
 
 
-# ---------------------------------------------------------------- report section
-
-def _cell(pair, digits, samples=2):
-    """mean ± sd over samples, the mean alone for one sample (as cycles.format_samples prints)."""
-    return format_average(pair[0], pair[1] if samples > 1 else None, digits)
-
-
-def _flag(summary, path):
-    if summary["tested"] == 0:
-        return "not tested for equilibrium (strain-controlled)"
-    return f"{summary['tested']} of {summary['states']} tested"
-
-
-TABLE_CELLS = (("peak_value", 3), ("peak_strain", 4), ("peak_phi_angle", 1), ("peak_psi", 1), ("critical_value", 3),
-               ("critical_phi_angle", 1), ("critical_phi", 4), ("critical_zstar", 2), ("critical_anisotropy", 3),
-               ("critical_dilatancy", 3))
-
-
-def path_table(curves, path, window=DEFAULT_WINDOW):
-    """Markdown table of one strain-controlled path's peak and critical values per (series, I)."""
-    measure = "q/p" if path == "triaxial" else "μ*"
-    strain = "ε_axial" if path == "triaxial" else "γ"
-    lines = [f"| series | I | samples | peak {measure} | at {strain} | peak φ (°) | ψ at peak (°) | "
-             f"critical {measure} | critical φ (°) | Φ | z* | anisotropy | dilatancy | window of {strain} | "
-             "equilibrium |", "|" + "---|" * 15]
-    for (series, _, inertia), members in groups(curves, path).items():
-        s = group_summary(members, window)
-        averaged = [_cell(s[name], digits, s["samples"]) for name, digits in TABLE_CELLS]
-        cells = [series, f"{inertia:.3g}", str(s["samples"])] + averaged + [
-            f"{s['window'][0]:.3g} – {s['window'][1]:.3g}", _flag(s, path)]
-        lines.append("| " + " | ".join(cells) + " |")
-    return lines
-
-
-def oedometric_table(curves, window=DEFAULT_WINDOW):
-    """Markdown table of K0 per series and axial target, loading and unloading, with Jaky's 1 - sin phi."""
-    angles = series_friction_angles(curves, window)
-    lines = ["| series | σ_axial (Pa) | K0 loading | K0 unloading | samples | Jaky 1 − sin φ_c | Jaky 1 − sin φ_peak | "
-             "equilibrated |", "|" + "---|" * 8]
-    for (series, _, _), members in groups(curves, "oedometric").items():
-        loading = average_at_controls(members, earth_pressure_ratio, lambda c: loading_unloading(c)[0])
-        unloading = dict(_by_control(average_at_controls(members, earth_pressure_ratio,
-                                                         lambda c: loading_unloading(c)[1])))
-        equilibrated = dict(_by_control(average_at_controls(members, _equilibrated)))
-        phi = angles.get(series)
-        jaky_cells = [f"{jaky(phi[kind]):.3f}" if phi else "no triaxial of this series" for kind in ("critical", "peak")]
-        for control, k0, spread, count in zip(*loading):
-            down = unloading.get(control)
-            cells = [series, f"{control:.4g}", format_average(k0, spread, 3),
-                     format_average(*down[:2], 3) if down else "-", str(count)] + jaky_cells
-            share = equilibrated[control][0]
-            cells.append(f"{share * 100:.0f} %" if np.isfinite(share) else "not tested")
-            lines.append("| " + " | ".join(cells) + " |")
-    return lines
-
-
-def _by_control(averages):
-    controls, means, spreads, counts = averages
-    return [(c, (m, s, n)) for c, m, s, n in zip(controls, means, spreads, counts)]
-
-
-def _equilibrated(curve):
-    return np.where(curve["tested"] == 1, curve["equilibrated"], np.nan).astype(float)
-
-
-def report_section(curves, window=DEFAULT_WINDOW, figure_paths=None, out_dir=".", checks=()):
-    """Markdown lines of the report's section "Stress paths"; [] without curves."""
-    if not curves:
-        return []
-    lines = ["## Stress paths", "",
-             f"From paths.tsv (doc/analysis.md, \"Stress paths\"). Mean ± sd over samples; the critical state is the "
-             f"mean over the last {window:.2f} of each sample's strain range (the window column: its union over the "
-             "samples). Compression positive; μ* = −σ_xy/σ_yy × sign(I); φ from sin φ = (σ_1 − σ_3)/(σ_1 + σ_3) "
-             "(triaxial) or tan φ = μ* (shear); ψ > 0 for dilation (sin ψ = −dε_v/dε_axial, tan ψ = −dε_yy/dγ); "
-             "dilatancy: dε_v/dε_axial (triaxial), −dε_yy/dγ (shear). Strain-controlled states are not tested "
-             "for equilibrium.", ""]
-    for path, title in (("triaxial", "Triaxial compression"), ("shear", "Simple shear")):
-        if groups(curves, path):
-            lines += [f"### {title}", ""] + path_table(curves, path, window) + [""]
-    if groups(curves, "oedometric"):
-        lines += ["### Oedometric compression", "",
-                  "K0 = σ_lateral/σ_axial, σ_lateral = (σ_xx + σ_yy)/2, at each axial target, loading and unloading; "
-                  "Jaky's 1 − sin φ with the triaxial critical and peak φ of the same series (reported, not fitted); "
-                  "equilibrated: share of the tested states that passed the equilibrium test.", ""]
-        lines += oedometric_table(curves, window) + [""]
-    for run_dir, check in checks:
-        if check is not None:
-            lines.append(f"Recomputed from the dumps of `{run_dir}` ({check[2]} states): largest |Δσ|/p "
-                         f"{check[0]:.2e}, largest |ΔΦ| {check[1]:.2e}.")
-    for stem, paths in (figure_paths or {}).items():
-        png = [p for p in paths if p.endswith(".png")][0]
-        lines += ["", f"![{stem}]({os.path.relpath(png, out_dir)})"]
-    return lines + [""]

@@ -31,9 +31,9 @@ from ..measure.cycles import sample_average
 from .landmarks import complete_cycles
 from ..io.readers import read_dump, read_summary, state_paths
 from ..io.summary import STEM
+from .formatting import DIFFERENCE_DIGITS as DIGITS
 
 QUANTITIES = ("phi", "zstar", "x0", "Z2", "M1", "M2")
-DIGITS = {"phi": 5, "zstar": 3, "x0": 4, "Z2": 3, "M1": 4, "M2": 4, "dphi": 6, "steps": 0}
 CHANCE = 0.0455    # P(|z| > 2) for a normal variable
 
 

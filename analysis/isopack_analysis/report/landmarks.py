@@ -5,11 +5,10 @@ import math
 
 import numpy as np
 
-from ..measure.cycles import format_samples
 from ..reference import CYCLE, TABLE_COLUMNS, TABLE_I
 from ..io.summary import STEM
+from .formatting import DIGITS, format_samples, quantity_samples
 
-DIGITS = {"phi": 4, "zstar": 3, "x0": 3, "Z2": 2, "M1": 3, "M2": 3}
 WIDTHS = (22, 20, 20, 14, 14, 14)    # of the columns TABLE_COLUMNS
 
 
@@ -45,7 +44,7 @@ def _assembled_line(name, assembled, left_out=0):
     cells = []
     for key in TABLE_COLUMNS:
         ref = f" [{paper[key][0]:.{DIGITS[key]}f}]" if key in paper else ""
-        cells.append(format_samples([row[key] for row in assembled], DIGITS[key]) + ref)
+        cells.append(quantity_samples([row[key] for row in assembled], key, percent=False) + ref)
     line = f"  {name:6} {len(assembled):>2} " + " ".join(f"{c:>{w}}" for c, w in zip(cells, WIDTHS))
     return line + (f" (+{left_out} not equilibrated, left out)" if left_out else "")
 

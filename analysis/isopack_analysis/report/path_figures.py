@@ -12,7 +12,8 @@ import matplotlib.pyplot as plt    # noqa: E402
 import numpy as np                 # noqa: E402
 
 from .figures import OTHER_COLOURS, save    # noqa: E402
-from ..measure.stress_paths import (FIGURE_STEMS, average_at_controls, dilatancy, earth_pressure_ratio, groups,  # noqa: E402
+from .path_tables import FIGURE_STEMS    # noqa: E402
+from ..measure.stress_paths import (average_at_controls, dilatancy, earth_pressure_ratio, groups,  # noqa: E402
                            loading_unloading, shear_friction, stress_ratio)
 
 TRIAXIAL_PANELS = ((stress_ratio, "$q/p$"), (lambda c: c["strain_v"], r"$\varepsilon_v$"),

@@ -10,7 +10,10 @@ import sys
 
 from .. import AnalysisError
 from .path_figures import save_path_figures
-from ..measure.stress_paths import DEFAULT_WINDOW, PATHS_FILE, dump_check, read_curves, read_paths, report_section
+from ..io.paths_table import read_paths
+from ..io.summary import PATHS_FILE
+from ..measure.stress_paths import DEFAULT_WINDOW, dump_check, read_curves
+from .path_tables import report_section
 
 
 def paths_analysis(run_dirs, out_dir, window=DEFAULT_WINDOW):

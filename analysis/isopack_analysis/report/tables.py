@@ -6,12 +6,12 @@ import os
 import numpy as np
 
 from ..measure import curves
-from ..measure.cycles import format_average, sample_average
-from ..io.dataset import MODULI_COLUMNS, moduli_columns, read_table, write_table
+from ..measure.cycles import sample_average
+from ..io.dataset import MODULI_COLUMNS, moduli_columns, write_table
 from ..measure.moduli import MODULI_METRICS, STIFFNESS_COMPONENTS
 from ..reference import ASSEMBLING, TABLE_COLUMNS, TABLE_I
+from .formatting import quantity_cell
 
-PERCENT = {"x0"}
 SUMMARY_COMPARED = ["phi", "z", "zstar", "x0", "Z2", "M1", "M2", "wtilde", "meanN", "Z53", "Z53t", "P_eq7"]
 STATE_COLUMNS = ["P", "P_virial", "kappa", "phi", "z", "zstar", "x0", "Z2", "Z53", "Z53t", "M1", "M2", "meanN",
                  "wtilde", "wtilde_eq12", "P_eq7", "zI0", "zII0", "contacts", "n"] + list(MODULI_METRICS) \
@@ -42,13 +42,6 @@ def table_one(analysis):
     return rows
 
 
-DIGITS = {"phi": 4, "zstar": 3, "x0": 2, "Z2": 3, "M1": 3, "M2": 3}
-
-
-def _format(column, mean, std):
-    return format_average(mean, std, DIGITS[column], 100.0 if column in PERCENT else 1.0)
-
-
 def write_table_one(analysis, out_dir):
     rows = table_one(analysis)
     md = os.path.join(out_dir, "table1.md")
@@ -56,7 +49,7 @@ def write_table_one(analysis, out_dir):
         out.write("| series | source | samples | P (kPa) | Φ | z* | x0 (%) | Z(2) | M1 | M2 |\n")
         out.write("|---|---|---|---|---|---|---|---|---|---|\n")
         for series, source, samples, pressure, values in rows:
-            cells = [_format(c, *values[c]) for c in TABLE_COLUMNS]
+            cells = [quantity_cell(c, *values[c]) for c in TABLE_COLUMNS]
             out.write(f"| {series} | {source} | {samples} | {pressure / 1e3:g} | " + " | ".join(cells) + " |\n")
         out.write("\nPaper's procedures: " + "; ".join(f"{k}: {v}" for k, v in ASSEMBLING.items()) + ".\n")
     path = os.path.join(out_dir, "table1.csv")
