@@ -7,7 +7,7 @@ import sys
 
 from .. import AnalysisError
 from ..measure.analyse import analyse_runs
-from ..report.figures import FIGURES
+from ..report.figures import FIGURES, save_figures
 from ..report.report import write_paths_report, write_report
 from ..report.path_report import paths_analysis
 from ..io.paths_table import paths_only
@@ -39,7 +39,7 @@ def run(run_dirs, out_dir, figures=None, seed=1, window=DEFAULT_WINDOW):
     analysis = analyse_runs(isotropic, seed)
     figure_dir = os.path.join(out_dir, "figures")
     os.makedirs(figure_dir, exist_ok=True)
-    figure_paths = {name: FIGURES[name](analysis, figure_dir) for name in (figures or FIGURES)}
+    figure_paths = save_figures(analysis, figure_dir, figures)
     table_paths = write_table_one(analysis, out_dir) + write_states(analysis, out_dir)
     return write_report(analysis, out_dir, figure_paths, table_paths, checks(analysis), energy_rows(analysis),
                         run_dirs, paths_section)

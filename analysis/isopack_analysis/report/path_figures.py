@@ -5,16 +5,13 @@ the samples' own curves as thin lines. The functions return the figure; save_pat
 figures.py does (PNG and PDF)."""
 import os
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt    # noqa: E402
-import numpy as np                 # noqa: E402
-
-from .figures import OTHER_COLOURS, save    # noqa: E402
-from .path_tables import FIGURE_STEMS    # noqa: E402
-from ..measure.stress_paths import (average_at_controls, dilatancy, earth_pressure_ratio, groups,  # noqa: E402
-                           loading_unloading, shear_friction, stress_ratio)
+from ..measure.stress_paths import (average_at_controls, dilatancy, earth_pressure_ratio, groups,
+                                    loading_unloading, shear_friction, stress_ratio)
+from .figure_style import OTHER_COLOURS, save
+from .path_tables import FIGURE_STEMS
 
 TRIAXIAL_PANELS = ((stress_ratio, "$q/p$"), (lambda c: c["strain_v"], r"$\varepsilon_v$"),
                    (lambda c: c["phi"], r"$\Phi$"), (lambda c: c["zstar"], "$z^*$"),
