@@ -38,7 +38,7 @@ def cycle(out):
     run_deck("assemble.lmp", out, "assemble.log", protocol="A", n=N_BEADS, seed=5, dir=out, imax=1e-2, **QUICK)
     run_deck("cycle.lmp", out, "cycle.log", series="A", dir=out, P0=1e4, Pmax=1e5, imax_down=1e-3,
              start=os.path.join(out, "states", "A-1-00-assemble.restart"), **QUICK)
-    rows = readers.read_summary(out)
+    rows = readers.read_summary_rows(out)
     print(f"cycle: {len(rows)} states in {out}: " + ", ".join(f"{r['state']} P={r['P']:.4g}" for r in rows))
 
 

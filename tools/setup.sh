@@ -48,13 +48,22 @@ ISOPACK_JOBS=${ISOPACK_JOBS:-$(nproc)}
 LAMMPS_CMAKE_OPTIONS="-DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=on -DBUILD_MPI=on -DBUILD_OMP=off
  -DLAMMPS_SIZES=smallbig -DPKG_PLUGIN=on -DPKG_GRANULAR=on -DPKG_EXTRA-FIX=on -DPKG_EXTRA-COMPUTE=on
  -DPKG_KSPACE=on -DFFT=FFTW3"
+# what the analysis needs alone (./isopack analyze, analysis); analysis/pyproject.toml names the same
+ANALYSIS_PACKAGES="python3-numpy python3-scipy python3-matplotlib python3-pandas"
 DEBIAN_PACKAGES="build-essential cmake libopenmpi-dev openmpi-bin libfftw3-dev libgtest-dev
- python3-numpy python3-scipy python3-matplotlib python3-pytest xz-utils ca-certificates"
+ $ANALYSIS_PACKAGES python3-pytest xz-utils ca-certificates"
 PYTHON=${ISOPACK_PYTHON:-/usr/bin/python3}
 
+# The Debian packages $1 (default: DEBIAN_PACKAGES) installed if missing. Without dpkg (not Debian, or
+# a user's own LAMMPS on another system) nothing is checked: what is missing shows when it is used.
 ensure_system_packages() {
   local missing=() pkg
-  for pkg in $DEBIAN_PACKAGES; do
+  if ! command -v dpkg-query >/dev/null; then
+    [ -n "${ISOPACK_NO_DPKG_NOTE:-}" ] || say "no dpkg on this machine: the Debian package check is skipped (needs: cmake, an MPI, a C++17 compiler; numpy, scipy, matplotlib, pandas)"
+    export ISOPACK_NO_DPKG_NOTE=1
+    return 0
+  fi
+  for pkg in ${1:-$DEBIAN_PACKAGES}; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed' || missing+=("$pkg")
   done
   [ ${#missing[@]} -eq 0 ] && return 0
@@ -70,7 +79,7 @@ ensure_system_packages() {
 }
 
 # Fetches Debian's source tarball of LAMMPS through a private source list: the system's apt
-# configuration is never touched (lammps-notes.md: adding trixie to it upgrades the whole system).
+# configuration is never touched (doc/lammps-facts.md: adding trixie to it upgrades the whole system).
 fetch_lammps_tarball() {
   local dir="$ISOPACK_CACHE/src" file="$ISOPACK_CACHE/src/$LAMMPS_TARBALL"
   mkdir -p "$dir"

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from isopack_analysis import backbone
-from isopack_analysis.readers import read_summary
+from isopack_analysis.readers import read_summary_rows
 from isopack_analysis.state import Grains
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -60,7 +60,7 @@ def test_hertz_contacts_from_positions_follow_eq_1():
 
 def test_one_contact_rule_gives_compute_packings_x0_and_zstar_from_the_dumps():
     table = backbone.rule_table(FIXTURE_RUN, "00-assemble", rules=(1,))
-    rows = [row for row in read_summary(FIXTURE_RUN) if row["state"].endswith("-00-assemble")]
+    rows = [row for row in read_summary_rows(FIXTURE_RUN) if row["state"].endswith("-00-assemble")]
     for name, samples, [((x0, _), (zstar, _))] in table:
         mine = [row for row in rows if row["series"] == name]
         assert samples == len(mine)
@@ -72,7 +72,7 @@ def test_one_contact_rule_gives_compute_packings_x0_and_zstar_from_the_dumps():
 def test_one_contact_rule_gives_compute_packings_x0_from_the_datasets_positions():
     # Hertz forces recomputed from the stored positions: the same force-carrying contacts as compute
     # packing found in LAMMPS (x0 exactly, z* up to the last digits of the positions)
-    rows = {row["state"]: row for row in read_summary(DATASET)}
+    rows = {row["state"]: row for row in read_summary_rows(DATASET)}
     for state in ("D-1-00-assemble", "C-2-00-assemble", "A-3-00-assemble"):
         i, j, count = backbone.state_contacts(DATASET, rows[state])
         x0, zstar = backbone.backbone_coordination(i, j, count, 1)
@@ -87,7 +87,7 @@ def test_rules_below_one_are_refused_by_name(capsys):
 
 
 def test_a_higher_threshold_drops_weak_contacts_and_a_negative_one_is_refused(capsys):
-    rows = {row["state"]: row for row in read_summary(FIXTURE_RUN)}
+    rows = {row["state"]: row for row in read_summary_rows(FIXTURE_RUN)}
     row = rows["A-1-00-assemble"]
     default = backbone.state_contacts(FIXTURE_RUN, row)
     strict = backbone.state_contacts(FIXTURE_RUN, row, threshold=1.0)    # N > P a^2: about the mean force

@@ -13,7 +13,7 @@ import pytest
 
 from lammps_run import lammps_command, plugin_line, printed_values, run_deck, state_deck, write_data
 from isopack_analysis.metrics import state_metrics
-from isopack_analysis.readers import read_summary, state_paths
+from isopack_analysis.readers import read_summary_rows, state_paths
 from isopack_analysis.state import Material, load_state
 
 STATE = "A0-1-00-assemble"
@@ -23,7 +23,7 @@ ENTRIES = {1: "phi", 2: "z", 3: "zstar", 4: "x0", 5: "contacts", 6: "meanN", 7: 
 
 
 def run_compute_packing(tmp_path, fixture_run, ranks):
-    row = next(r for r in read_summary(fixture_run) if r["state"] == STATE)
+    row = next(r for r in read_summary_rows(fixture_run) if r["state"] == STATE)
     data = tmp_path / "state.data"
     write_data(data, state_paths(fixture_run, STATE)[0], STATE)
     values = " ".join(f"$(c_p[{k}]:%.17g)" for k in sorted(ENTRIES))

@@ -93,9 +93,9 @@ def test_sample_average_is_mean_and_sample_deviation():
 
 def test_prediction_without_rescaling_gives_back_the_measured_state(fixture_run):
     from isopack_analysis.metrics import solid_fraction, virial_pressure
-    from isopack_analysis.readers import read_summary
+    from isopack_analysis.readers import read_summary_rows
     from isopack_analysis.state import load_state
-    row = read_summary(fixture_run)[0]
+    row = read_summary_rows(fixture_run)[0]
     grains, contacts = load_state(fixture_run, row["state"])
     pairs = pair_set(grains, *pair_gaps(grains, 0.1 * grains.mean_diameter), MODULUS)
     phi = solid_fraction(grains)

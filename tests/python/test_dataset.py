@@ -16,7 +16,7 @@ from isopack_analysis.analyse import analyse_runs, compact_path
 from isopack_analysis.dataset import (JOB_COLUMNS, MODULI_COLUMNS, TABLE_BEGIN, TABLE_END, cycle_complete,
                                       export, main, run_provenance)
 from isopack_analysis.figures import FORCE_BINS
-from isopack_analysis.readers import read_summary
+from isopack_analysis.readers import read_summary_rows
 from isopack_analysis.report import landmark_lines
 from isopack_analysis.state import Contacts, Grains, load_state, wrap
 from isopack_analysis.tables import checks, energy_rows, table_one, write_states, write_table_one
@@ -186,7 +186,7 @@ def test_command_lines_export_and_analyse_a_dataset(tmp_path, fixture_run, analy
     run_report = open(os.path.join(analysed_fixture, "report.md")).read()
     table_rows = [line for line in open(os.path.join(analysed_fixture, "table1.md")) if line.startswith("| A")]
     assert len(table_rows) == 4 and all(line in report for line in table_rows)
-    lines = landmarks.comparison_with_paper(readers.read_summary(fixture_run))
+    lines = landmarks.comparison_with_paper(readers.read_summary_rows(fixture_run))
     assert any("after the cycle: z* 6.050 ± 0.071" in line for line in lines)
     for line in lines:    # z* and x0 at the top, z* and the change of Phi after the cycle, flagged states
         assert line in report and line in run_report
@@ -213,7 +213,7 @@ def test_campaign_budget_at_4000_beads(tmp_path, fixture_run, monkeypatch):
     """The sizes of doc/analysis.md (run with -s to print them): ~600 states of 4000 beads, two
     reference states for each of the 35 jobs, stay under 40 MB."""
     rng = np.random.default_rng(0)
-    row = [r for r in read_summary(fixture_run) if r["state"] == "A-1-02-up"][0]
+    row = [r for r in read_summary_rows(fixture_run) if r["state"] == "A-1-02-up"][0]
     state = tiled(*load_state(fixture_run, "A-1-02-up"), rng)
     monkeypatch.setattr(analyse, "load_state", lambda run_dir, stem: state)
     sizes = {}

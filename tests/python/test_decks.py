@@ -48,7 +48,7 @@ def test_assembling_writes_the_state_in_full(assembled):
     states = os.path.join(assembled, "states")
     for suffix in ("restart", "grains", "contacts", "row"):
         assert os.path.exists(os.path.join(states, f"A-1-00-assemble.{suffix}")), suffix
-    rows = readers.read_summary(assembled)
+    rows = readers.read_summary_rows(assembled)
     with open(os.path.join(assembled, "summary.tsv")) as handle:
         assert handle.readline().rstrip("\n").split("\t") == summary.SUMMARY_COLUMNS
     assert len(rows) == 1
@@ -79,7 +79,7 @@ def test_cycle_steps_up_then_back_down(assembled, tmp_path):
     status, output = deck("cycle.lmp", os.path.join(run_dir, "cycle.log"), series="A0", mu=0.0, dir=run_dir,
                           start=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **CYCLE, **QUICK)
     assert status == 0, output
-    rows = readers.read_summary(run_dir)
+    rows = readers.read_summary_rows(run_dir)
     assert [r["state"] for r in rows] == ["A0-1-00-assemble", "A0-1-01-up", "A0-1-02-down"]
     assert [r["P"] for r in rows] == pytest.approx([1e4, 10 ** 4.5, 1e4], rel=1e-9)
     assert all(r["equilibrated"] == 1.0 for r in rows)
@@ -94,7 +94,7 @@ def test_cycle_steps_up_then_back_down(assembled, tmp_path):
     status, output = deck("cycle.lmp", os.path.join(run_dir, "again.log"), series="A0", mu=0.0, dir=run_dir,
                           start=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **CYCLE, **QUICK)
     assert status == 0 and "nothing to do" in output, output
-    assert len(readers.read_summary(run_dir)) == 3
+    assert len(readers.read_summary_rows(run_dir)) == 3
 
 
 def test_killed_cycle_resumes_from_its_last_complete_state(assembled, tmp_path):
@@ -124,7 +124,7 @@ def test_killed_cycle_resumes_from_its_last_complete_state(assembled, tmp_path):
     with open(first_up) as handle:
         assert handle.read() == first_row    # a complete state is never rewritten
     summary.rebuild_summary(run_dir)
-    rows = readers.read_summary(run_dir)
+    rows = readers.read_summary_rows(run_dir)
     assert [r["state"] for r in rows] == expected
     assert all(r["equilibrated"] == 1.0 for r in rows)
     # the deck's own appended table holds each state once as well
@@ -138,12 +138,12 @@ def test_reconstructed_vibration_C_from_a_dense_state(assembled, tmp_path):
     status, output = deck("assemble.lmp", os.path.join(run_dir, "c.log"), protocol="C", n=N_BEADS, dir=run_dir,
                           dense=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **ASSEMBLE)
     assert status == 0, output
-    (row,) = readers.read_summary(run_dir)
+    (row,) = readers.read_summary_rows(run_dir)
     assert row["state"] == "C-1-00-assemble" and row["mu"] == 0.3 and row["P"] == 1e4
     assert row["equilibrated"] == 1.0
     # recompressed with friction: mobilised, fewer contacts than the frictionless start
     assert row["M1"] > 0 and row["M2"] > 0
-    (start,) = readers.read_summary(assembled)
+    (start,) = readers.read_summary_rows(assembled)
     assert row["zstar"] < start["zstar"]
 
 
@@ -152,7 +152,7 @@ def test_direct_compression_D_is_loose(tmp_path):
     status, output = deck("assemble.lmp", os.path.join(run_dir, "d.log"), protocol="D", n=N_BEADS, seed=3,
                           dir=run_dir, **ASSEMBLE)
     assert status == 0, output
-    (row,) = readers.read_summary(run_dir)
+    (row,) = readers.read_summary_rows(run_dir)
     assert row["P"] == 1e3 and row["mu"] == 0.3 and row["equilibrated"] == 1.0
     # loose, few contacts, rattlers (Table I: 0.5923, 4.546, 11 %; 100 beads scatter more)
     assert 0.53 < row["phi"] < 0.61 and row["zstar"] < 5.2 and row["x0"] > 0.0
@@ -164,7 +164,7 @@ def test_unconverged_state_is_recorded_as_such(assembled, tmp_path):
                           start=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **CYCLE, **QUICK)
     assert status == 0, output
     assert "did not reach equilibrium in 50 steps" in output
-    rows = readers.read_summary(run_dir)
+    rows = readers.read_summary_rows(run_dir)
     assert [(r["steps"], r["equilibrated"]) for r in rows[1:]] == [(50.0, 0.0), (50.0, 0.0)]
 
 
@@ -242,7 +242,7 @@ def test_every_relaxation_scheme_reaches_the_equilibrium_of_the_cycle(assembled,
                           start=os.path.join(assembled, "states", "A-1-00-assemble.restart"), **CYCLE, **QUICK,
                           **relax)
     assert status == 0, output
-    rows = readers.read_summary(run_dir)
+    rows = readers.read_summary_rows(run_dir)
     assert [r["state"] for r in rows] == ["A-1-00-assemble", "A-1-01-up", "A-1-02-down"]
     assert all(r["equilibrated"] == 1.0 and r["steps"] < 3000000 for r in rows)
     assert rows[1]["phi"] > rows[0]["phi"]
@@ -258,7 +258,7 @@ def test_reconstructed_vibration_C_runs_its_flight_without_the_scheme(assembled,
                           dense=os.path.join(assembled, "states", "A-1-00-assemble.restart"), relax="drag",
                           **ASSEMBLE)
     assert status == 0, output
-    (row,) = readers.read_summary(run_dir)
+    (row,) = readers.read_summary_rows(run_dir)
     assert row["state"] == "C-1-00-assemble" and row["equilibrated"] == 1.0 and row["M1"] > 0
 
 
@@ -277,7 +277,7 @@ def test_summary_is_rebuilt_from_complete_states_only(assembled, tmp_path):
     with open(os.path.join(run_dir, "summary.tsv"), "w") as handle:
         handle.write("stale\n" + row + row)
     assert summary.rebuild_summary(run_dir) == 2
-    rows = readers.read_summary(run_dir)
+    rows = readers.read_summary_rows(run_dir)
     assert [r["state"] for r in rows] == ["A-1-00-assemble", "A-1-01-up"]
 
 
@@ -297,7 +297,7 @@ def test_two_ranks_give_the_same_cycle_as_one(assembled, tmp_path):
         command = launch.deck_command("cycle.lmp", variables, os.path.join(str(tmp_path), f"np{ranks}.log"), ranks)
         result = subprocess.run(command, capture_output=True, text=True, timeout=240)
         assert result.returncode == 0, result.stdout + result.stderr
-        rows[ranks] = readers.read_summary(run_dir)
+        rows[ranks] = readers.read_summary_rows(run_dir)
     assert [r["state"] for r in rows[1]] == [r["state"] for r in rows[2]]
     for one, two in zip(rows[1], rows[2]):
         assert one["steps"] == two["steps"]
@@ -321,7 +321,7 @@ def test_decompression_that_broke_the_network_no_longer_does(tmp_path, imax_cont
                           start=start, dir=run_dir, thermo_every=100000, **extra)
     assert status == 0, output
     assert "starts at state 6" in output
-    rows = {row["state"]: row for row in readers.read_summary(run_dir)}
+    rows = {row["state"]: row for row in readers.read_summary_rows(run_dir)}
     first = rows["D-1-06-down"]
     assert first["equilibrated"] == 1.0
     assert (first["broken_steps"] > 0) == breaks
@@ -387,7 +387,7 @@ def test_the_runner_gives_each_deck_its_own_variables(assembled, tmp_path):
                    extra=dict(ASSEMBLE, imax_down=1e-3))
     failures = runner.run_jobs([job], run_dir, 1, progress.Progress(quiet_thermo=True))
     assert failures == {}
-    rows = readers.read_summary(run_dir)
+    rows = readers.read_summary_rows(run_dir)
     assert [r["state"] for r in rows] == ["A-1-00-assemble", "A-1-01-up", "A-1-02-down"]
     record = runrecord.load(run_dir)
     assert record["jobs"]["A-1"]["n"] == N_BEADS and record["jobs"]["A-1"]["cycle"]["variables"]["imax_down"] == "0.001"

@@ -12,7 +12,7 @@ from conftest import ROOT
 from lammps_run import printed_values, run_deck, state_deck, write_data
 from isopack_analysis.fabric import NAMES, anisotropy, contact_normals, fabric_of_contacts, fabric_of_state
 from isopack_analysis.metrics import rattler_mask, state_metrics
-from isopack_analysis.readers import read_summary, state_paths
+from isopack_analysis.readers import read_summary_rows, state_paths
 from isopack_analysis.state import Material, load_state
 
 THIRD = {"xx": 1 / 3, "yy": 1 / 3, "zz": 1 / 3, "yz": 0.0, "xz": 0.0, "xy": 0.0, "anisotropy": 0.0}
@@ -83,7 +83,7 @@ def test_names_are_those_of_the_decks_file():
 
 
 def rows_by_state(fixture_run):
-    return {row["state"]: row for row in read_summary(fixture_run)}
+    return {row["state"]: row for row in read_summary_rows(fixture_run)}
 
 
 def independent_fabric(normals):

@@ -9,7 +9,7 @@ import pytest
 
 from isopack_analysis import AnalysisError
 from isopack_analysis.cli import main
-from isopack_analysis.readers import read_dump, read_summary
+from isopack_analysis.readers import read_dump, read_summary_rows
 from conftest import PYTHON_DIR, ROOT
 
 DUMP = """ITEM: TIMESTEP
@@ -67,7 +67,7 @@ def test_triclinic_box_is_refused(tmp_path):
 def test_summary_missing_column_is_named(tmp_path):
     (tmp_path / "summary.tsv").write_text("series\tsample\tleg\tP\tstate\tE\nA\t1\tup\t1e4\ts\t7e10\n")
     with pytest.raises(AnalysisError, match="column 'nu' missing"):
-        read_summary(str(tmp_path))
+        read_summary_rows(str(tmp_path))
 
 
 def test_empty_directory_exits_2_with_one_line(tmp_path):

@@ -11,7 +11,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 SPDX = "SPDX-License-Identifier: GPL-2.0-only"
-COMMENT = {".cpp": "//", ".h": "//", ".py": "#", ".sh": "#", ".lmp": "#", ".slurm": "#"}
+COMMENT = {".cpp": "//", ".h": "//", ".py": "#", ".sh": "#", ".lmp": "#", ".slurm": "#", ".toml": "#"}
 # the papers the code implements (Agnolin & Roux 2007, papers I, II, III) and LAMMPS, by DOI
 DOIS = ("10.1103/PhysRevE.76.061302", "10.1103/PhysRevE.76.061303", "10.1103/PhysRevE.76.061304",
         "10.1016/j.cpc.2021.108171")
@@ -50,7 +50,7 @@ def test_every_tracked_source_file_starts_with_the_spdx_header():
     sources = [name for name in names if comment_mark(name)]
     # the kinds of source the project has are all seen (a rule that matched nothing would pass silently)
     for example in ("src/contact_law.h", "src/isopack_plugin.cpp", "tests/unit/test_contact_law.cpp",
-                    "analysis/isopack_analysis/cli.py", "tests/python/conftest.py", "bench/bench_moduli.py",
+                    "analysis/isopack_analysis/cli/main.py", "analysis/pyproject.toml", "tests/python/conftest.py", "bench/bench_moduli.py",
                     "lammps-inputs/cycle.lmp", "CMakeLists.txt", "isopack", ".ci/run", "tools/setup.sh",
                     "tools/mpi-prefix", "bench/cluster/study.slurm"):
         assert example in sources, example

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from isopack_analysis.metrics import state_metrics, virial_pressure
-from isopack_analysis.readers import read_summary
+from isopack_analysis.readers import read_summary_rows
 from isopack_analysis.state import Contacts, Grains, Material, load_state
 
 GLASS = Material(70e9, 0.3)
@@ -56,7 +56,7 @@ def test_hand_built_energy_and_virial_pressure(hand_built):
 
 
 def test_fixture_states_obey_eqs_7_and_12_and_match_their_summary(fixture_run):
-    for row in read_summary(fixture_run):
+    for row in read_summary_rows(fixture_run):
         grains, contacts = load_state(fixture_run, row["state"])
         m = state_metrics(grains, contacts, Material(row["E"], row["nu"]), pressure=row["P"])
         # eq. (7) and the h^(3/2) identity hold up to O(h/a) ~ 1/kappa (distances taken as a)

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from isopack_analysis import moduli
-from isopack_analysis.readers import read_summary
+from isopack_analysis.readers import read_summary_rows
 from isopack_analysis.state import Contacts, Grains, Material, load_state, replicate
 from conftest import fcc_positions
 
@@ -179,7 +179,7 @@ def assert_same_stiffness(actual, expected, rel=1e-8):
                                                    ("A0-1-00-assemble", 0.0)])
 def test_disordered_packing_with_rattlers_matches_the_dense_pseudo_inverse(fixture_run, state, stiffness_ratio):
     grains, contacts = fixture_state(fixture_run, state)
-    row = next(r for r in read_summary(fixture_run) if r["state"] == state)
+    row = next(r for r in read_summary_rows(fixture_run) if r["state"] == state)
     assert row["x0"] > 0 or state != "A-1-00-assemble"    # the assembled state has a rattler
     network = moduli.contact_network(grains, contacts, stiffness_ratio)
     assert network.count < grains.count or row["x0"] == 0    # grains without contact are not in it
@@ -300,7 +300,7 @@ def test_the_analysis_writes_the_moduli_into_its_own_summary_and_never_into_the_
     before = {name: (tmp_path / "run" / name).read_bytes() for name in ("summary.tsv",)}
     states_before = sorted(os.listdir(tmp_path / "run" / "states"))
     assert main([run, "--out", str(tmp_path / "out"), "--only", "fig14_moduli_pressure"]) == 0
-    summary = read_summary(str(tmp_path / "out"))
+    summary = read_summary_rows(str(tmp_path / "out"))
     with open(tmp_path / "out" / "states.csv", newline="") as handle:
         states = {row["state"]: row for row in csv.DictReader(handle)}
     assert len(summary) == len(states) == 15

@@ -5,7 +5,7 @@ import pytest
 
 from isopack_analysis.metrics import rattler_mask, state_metrics
 from isopack_analysis.rattlers import push_one, push_rattlers
-from isopack_analysis.readers import read_summary
+from isopack_analysis.readers import read_summary_rows
 from isopack_analysis.state import Grains, Material, load_state, wrap
 from isopack_analysis.structure import pair_gaps
 from conftest import fcc_positions
@@ -66,7 +66,7 @@ def test_rattler_starting_with_a_tiny_overlap_keeps_that_contact_and_finds_two_m
 
 def test_every_fixture_rattler_gets_three_contacts_without_overlap(fixture_run):
     pushed_any = False
-    for row in read_summary(fixture_run):
+    for row in read_summary_rows(fixture_run):
         grains, contacts = load_state(fixture_run, row["state"])
         threshold = state_metrics(grains, contacts, Material(row["E"], row["nu"]), row["P"])["threshold"]
         rattlers = rattler_mask(grains, contacts, threshold)

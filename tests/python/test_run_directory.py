@@ -143,7 +143,7 @@ def test_a_torn_or_garbage_summary_row_is_named_not_read(tmp_path):
                                    ("nan\tnan\tnan", True, "summary.tsv:4: 3 fields")]:
         run_dir, _ = summary_with(tmp_path, last, newline)
         with pytest.raises(AnalysisError) as error:
-            readers.read_summary(run_dir)
+            readers.read_summary_rows(run_dir)
         assert message in str(error.value), last
 
 

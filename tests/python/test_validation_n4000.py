@@ -18,7 +18,7 @@ each_dataset = pytest.mark.parametrize("dataset", DATASETS, ids=os.path.basename
 
 
 def dataset_rows(dataset):
-    return readers.read_summary(dataset)
+    return readers.read_summary_rows(dataset)
 
 
 @each_dataset
@@ -74,7 +74,7 @@ def test_the_dataset_alone_renders_table_one_and_the_cycle_landmarks(dataset, tm
 def test_the_paired_d_cycle_agrees_across_time_steps():
     # doc/validation.md, "Whole D jobs at the paper's size": D-1's state cycled at dtfrac 0.05
     # (validation/sweeps/pair-D4000-dt05) against its own cycle at 0.15 in validation/n4000-dt15
-    paired = {row["state"]: row for row in readers.read_summary(os.path.join(ROOT, "validation", "sweeps",
+    paired = {row["state"]: row for row in readers.read_summary_rows(os.path.join(ROOT, "validation", "sweeps",
                                                                             "pair-D4000-dt05"))}
     default = {row["state"]: row for row in dataset_rows(DATASETS[1]) if row["state"].startswith("D-1-")}
     cycle = [state for state in default if not state.endswith("-00-assemble")]

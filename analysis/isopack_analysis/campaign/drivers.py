@@ -14,7 +14,7 @@ from .jobs import MIN_BEADS
 from .launch import RunError
 from ..report.landmarks import comparison_with_paper
 from .paths import python_env, root_dir
-from ..io.readers import read_summary
+from ..io.readers import read_summary_rows
 from .runner import job_problems
 from ..io.paths_table import has_paths, read_paths
 from ..measure.stress_paths import read_curves
@@ -122,9 +122,9 @@ def refused(label, run_dir, jobs, common=None, allow_changed_code=False, driver=
 
 
 def run_analysis(label, run_dir):
-    """The analysis package's command line on the run (analysis/isopack_analysis/cli.py), in a process of its
+    """The analysis package's command line on the run (isopack-analysis report, cli/report.py), in a process of its
     own; returns its exit status."""
-    result = subprocess.run([sys.executable, "-m", "isopack_analysis", run_dir], cwd=root_dir(), env=python_env())
+    result = subprocess.run([sys.executable, "-m", "isopack_analysis", "report", run_dir], cwd=root_dir(), env=python_env())
     if result.returncode != 0:
         print(f"{label}: the analysis FAILED with status {result.returncode} (the summary is complete)",
               file=sys.stderr)
@@ -144,7 +144,7 @@ def path_lines(label, run_dir):
 
 def finish(label, run_dir, failures, analyse=False):
     """Closing lines of a driver: the summary, the analysis if asked, the comparison with Table I."""
-    rows = read_summary(run_dir, allow_empty=True)
+    rows = read_summary_rows(run_dir, allow_empty=True)
     print(f"{label}: {len(rows)} states in {os.path.join(run_dir, 'summary.tsv')}")
     analysed = run_analysis(label, run_dir) if analyse and rows else 0
     if rows:

@@ -19,7 +19,7 @@ import time
 
 from .. import AnalysisError
 from ..io.dataset import JOB_COLUMNS, TABLE_BEGIN, TABLE_END, dataset_bytes, moduli_columns, read_table, write_table
-from ..io.readers import read_summary
+from ..io.readers import read_summary_rows
 from ..io.summary import stem_key
 from ..measure.analyse import (compact_path, frictional_samples, make_gap_grid, prediction_references, sample_of,
                                state_result, summary_rows, write_compact)
@@ -136,7 +136,7 @@ def equilibrium_statement(dest):
     """What the rows say of equilibrium (written with the jobs table, so that a README cannot claim more):
     how many states reached the paper's strict equilibrium, which did not, and which cycles started
     from a state that did not."""
-    rows = read_summary(dest, allow_empty=True)
+    rows = read_summary_rows(dest, allow_empty=True)
     unconverged = [row["state"] for row in rows if row.get("equilibrated") != 1.0]
     if not unconverged:
         return f"Equilibrium, from the rows: every one of the {len(rows)} states is in strict equilibrium."

@@ -19,7 +19,7 @@ def deck_dir():
 
 
 def python_env():
-    """os.environ with this package's folder first on PYTHONPATH: for a child `python3 -m isopack_analysis...`."""
+    """os.environ with this package's folder first on PYTHONPATH: for a child `python3 -m isopack_analysis COMMAND`."""
     path = os.environ.get("PYTHONPATH")
     return {**os.environ, "PYTHONPATH": PACKAGE_PARENT + (os.pathsep + path if path else "")}
 

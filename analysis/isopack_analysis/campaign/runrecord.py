@@ -318,5 +318,5 @@ def refusal(run_dir, problems, driver="the driver"):
     lines.append(f"To start afresh, give {driver} another output directory (--out), or remove {run_dir}.")
     if any(line.startswith("the decks or the plugin's sources changed") for line in problems):
         lines.append("To continue it with the new code, knowing that its states were made by the old: run again with "
-                     "--allow-changed-code (ISOPACK_ALLOW_CHANGED_CODE=1 for isopack_analysis.sweep).")
+                     "--allow-changed-code (ISOPACK_ALLOW_CHANGED_CODE=1 for isopack-analysis sweep).")
     return "\n".join(lines)

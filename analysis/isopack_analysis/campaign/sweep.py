@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""python -m isopack_analysis.sweep: a documented sweep of an assembling protocol (doc/validation.md).
+"""isopack-analysis sweep: a documented sweep of an assembling protocol (doc/validation.md).
 
 Each variant is a set of deck variables (NAME=VALUE[,NAME=VALUE...]; `default` for none). For every
 variant the protocol's initial state is assembled for `--samples` samples of `--n` beads (the
@@ -7,9 +7,9 @@ study's seeds, so variant and study samples share their gas) into OUT/<variant>/
 study; then one Markdown table row per variant gives mean ± sd over samples of Phi, z*, x0, Z(2),
 M1, M2, the steps and whether every sample reached equilibrium, with Table I's row under it.
 
-    python -m isopack_analysis.sweep --series D --n 1000 --samples 3 --out results/sweep-D \\
+    isopack-analysis sweep --series D --n 1000 --samples 3 --out results/sweep-D \\
         --variant imax=1e-3 --variant imax=3e-4 --variant imax=1e-4
-    python -m isopack_analysis.sweep --series C --n 4000 --samples 1 --dense results/n4000 --out results/sweep-C \\
+    isopack-analysis sweep --series C --n 4000 --samples 1 --dense results/n4000 --out results/sweep-C \\
         --variant c_dilation=0.002,c_agitation=0.1
 
 C starts from the frictionless state A of the same sample: `--dense RUN_DIR` names the run whose
@@ -22,7 +22,7 @@ import sys
 from . import drivers, runner
 from .jobs import Job, protocol_seed
 from .progress import Progress
-from ..io.readers import read_summary
+from ..io.readers import read_summary_rows
 from ..reference import TABLE_COLUMNS, TABLE_I
 from ..report.formatting import quantity_cell, quantity_samples
 
@@ -46,7 +46,7 @@ def variant_label(variables):
 
 
 def parse(argv):
-    parser = argparse.ArgumentParser(prog="python -m isopack_analysis.sweep", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="isopack-analysis sweep", description=__doc__.split("\n\n")[0])
     parser.add_argument("--series", required=True, choices=["A", "B", "C", "D"], help="protocol swept")
     parser.add_argument("--n", type=int, default=1000, help="beads per sample")
     parser.add_argument("--samples", type=int, default=3, help="samples per variant")
@@ -88,7 +88,7 @@ def table(series, variants, out_dir):
              "|---|---|---|---|---|---|---|---|---|---|"]
     for variables in variants:
         run_dir = os.path.join(out_dir, variant_label(variables))
-        rows = [row for row in read_summary(run_dir, allow_empty=True) if row["leg"] == "assemble"] \
+        rows = [row for row in read_summary_rows(run_dir, allow_empty=True) if row["leg"] == "assemble"] \
             if os.path.exists(os.path.join(run_dir, "summary.tsv")) else []
         cells = [_cell([row[c] for row in rows], c) for c in TABLE_COLUMNS]
         steps = _cell([row["steps"] / 1e6 for row in rows], "zstar") if rows else "-"

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""Command line: python3 -m isopack_analysis RUN_DIR... [--out DIR] [--only FIGURE...]; a RUN_DIR may be a reference
-dataset (analysis/isopack_analysis/dataset.py)."""
+"""isopack-analysis report RUN_DIR... [--out DIR] [--only FIGURE...] (./isopack analyze): tables, figures and
+report.md; a RUN_DIR may be a reference dataset (campaign/export.py)."""
 import argparse
 import os
 import sys
@@ -16,7 +16,7 @@ from ..report.tables import checks, energy_rows, write_states, write_table_one
 
 
 def parse(argv):
-    parser = argparse.ArgumentParser(prog="isopack_analysis", description="Tables, figures and report.md for IsoPack "
+    parser = argparse.ArgumentParser(prog="isopack-analysis report", description="Tables, figures and report.md for IsoPack "
                                      "runs or reference datasets (doc/analysis.md). Without --out each run is "
                                      "analysed on its own into RUN_DIR/analysis; with --out the runs are pooled.")
     parser.add_argument("runs", nargs="+", metavar="RUN_DIR")

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""Readers for what a run writes (doc/data-formats.md): summary.tsv and LAMMPS text dumps."""
+"""Readers for what a run writes (doc/data-formats.md): summary.tsv (as a pandas DataFrame, or as dicts for
+the package's own loops) and LAMMPS text dumps."""
 import csv
 import os
 from dataclasses import dataclass
@@ -39,8 +40,22 @@ class Snapshot:
 
 
 def read_summary(run_dir, allow_empty=False):
+    """summary.tsv as a pandas DataFrame, one row per state in file order, its columns as written (text
+    columns as str, the others float, `sample` int); the checks of read_summary_rows."""
+    import pandas as pd    # here: the drivers and the readers' other users do not pay for pandas' import
+    header, rows = _summary_table(run_dir, allow_empty)
+    frame = pd.DataFrame(rows, columns=header)
+    return frame.astype({"sample": int}) if len(frame) else frame
+
+
+def read_summary_rows(run_dir, allow_empty=False):
     """Rows of summary.tsv as dicts, numbers converted; columns selected by name. A table without rows
     is an error unless `allow_empty` (a run whose jobs all failed before their first state)."""
+    return _summary_table(run_dir, allow_empty)[1]
+
+
+def _summary_table(run_dir, allow_empty):
+    """(header, typed rows) of run_dir/summary.tsv."""
     path = os.path.join(run_dir, "summary.tsv")
     if not os.path.isfile(path):
         raise AnalysisError(f"{path}: file missing (is '{run_dir}' a run directory?)")
@@ -57,7 +72,7 @@ def read_summary(run_dir, allow_empty=False):
     rows = [_typed_row(row, path, number, len(header)) for number, row in enumerate(reader, start=2)]
     if not rows and not allow_empty:
         raise AnalysisError(f"{path}: no rows")
-    return rows
+    return header, rows
 
 
 def _typed_row(row, path, line_number, width):

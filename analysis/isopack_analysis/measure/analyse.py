@@ -14,7 +14,7 @@ from .cycles import branches, pair_set
 from .metrics import force_carrying, rattler_mask, state_metrics
 from .moduli import MODULI_METRICS, STIFFNESS_COMPONENTS, state_moduli
 from .rattlers import TOUCH_TOLERANCE, push_rattlers
-from ..io.readers import read_summary, state_paths
+from ..io.readers import read_summary_rows, state_paths
 from ..io.state import Grains, Material, load_state
 from .structure import gap_coordination, pair_correlation, pair_gaps
 
@@ -96,7 +96,7 @@ def summary_rows(run_dirs):
     for run_dir in run_dirs:
         if not os.path.isdir(run_dir):
             raise AnalysisError(f"{run_dir}: no such run directory")
-        rows += [(run_dir, row) for row in read_summary(run_dir)]
+        rows += [(run_dir, row) for row in read_summary_rows(run_dir)]
     return rows
 
 

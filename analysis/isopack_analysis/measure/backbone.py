@@ -12,16 +12,14 @@ For a state of a dataset (states/<state>.npz with positions: the assembled and t
 contacts are recomputed from the positions with the Hertz law; in a run directory the contact dump's
 elastic normal forces are used.
 """
-import argparse
 import os
-import sys
 
 import numpy as np
 
 from .. import AnalysisError
 from .cycles import sample_average
 from .metrics import FORCE_TOLERANCE, force_carrying, hertz_normal_force
-from ..io.readers import read_summary, state_paths
+from ..io.readers import read_summary_rows, state_paths
 from ..io.state import Grains, Material, load_state
 from .structure import pair_gaps
 
@@ -79,7 +77,7 @@ def state_contacts(run_dir, row, threshold=FORCE_TOLERANCE):
 def rule_table(run_dir, state="00-assemble", series=None, rules=(1, 3), threshold=FORCE_TOLERANCE):
     """Rows (series, samples, then x0 and z* as (mean, sd) for each rule) over the equilibrated states
     whose name ends in `state` (one per sample)."""
-    rows = [row for row in read_summary(run_dir) if row["state"].endswith("-" + state) and row["equilibrated"]]
+    rows = [row for row in read_summary_rows(run_dir) if row["state"].endswith("-" + state) and row["equilibrated"]]
     names = [name for name in dict.fromkeys(row["series"] for row in rows) if series is None or name in series]
     table = []
     for name in names:
@@ -95,39 +93,3 @@ def rule_table(run_dir, state="00-assemble", series=None, rules=(1, 3), threshol
     if not table:
         raise AnalysisError(f"{run_dir}: no equilibrated state '*-{state}' with dumps or stored positions")
     return table
-
-
-def parse(argv):
-    parser = argparse.ArgumentParser(prog="python3 -m isopack_analysis.backbone",
-                                     description=__doc__.split("\n\n")[0])
-    parser.add_argument("run_dir", help="run directory or dataset (summary.tsv and states/)")
-    parser.add_argument("--state", default="00-assemble",
-                        help="which state of each sample, as state names end (default 00-assemble; 08-up is A's top)")
-    parser.add_argument("--series", nargs="+", help="series to list (default: all)")
-    parser.add_argument("--rules", nargs="+", type=int, default=[1, 3], metavar="K",
-                        help="fewest force-carrying contacts of a backbone grain (default: 1 3)")
-    parser.add_argument("--threshold", type=float, default=FORCE_TOLERANCE, metavar="F",
-                        help=f"force-carrying: N above F P a^2 (default {FORCE_TOLERANCE:g}, compute packing's)")
-    args = parser.parse_args(argv)
-    if not args.threshold >= 0.0:
-        parser.error(f"--threshold expects a number >= 0 (in P a^2), got {args.threshold:g}")
-    if any(rule < 1 for rule in args.rules):
-        parser.error(f"--rules expects integers >= 1, got {' '.join(map(str, args.rules))}")
-    return args
-
-
-def main(argv=None):
-    args = parse(sys.argv[1:] if argv is None else argv)
-    try:
-        table = rule_table(args.run_dir, args.state, args.series, args.rules, args.threshold)
-    except AnalysisError as error:
-        sys.exit(f"isopack_analysis.backbone: {error}")
-    header = ["series", "samples"] + [f"{name}(k={rule})" for rule in args.rules for name in ("x0", "z*")]
-    print("\t".join(header))
-    for name, samples, per_rule in table:
-        cells = [f"{x0[0]:.4f} ± {x0[1]:.4f}\t{zstar[0]:.3f} ± {zstar[1]:.3f}" for x0, zstar in per_rule]
-        print("\t".join([name, str(samples)] + cells))
-
-
-if __name__ == "__main__":
-    main()

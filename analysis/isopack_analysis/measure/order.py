@@ -9,14 +9,11 @@ or a random rearrangement, and these numbers tell which (doc/validation.md, "A0"
 
     python3 -m isopack_analysis.order RUN_DIR_OR_DATASET [STATE...]
 """
-import argparse
-import sys
 
 import numpy as np
 from scipy.spatial import cKDTree
 from scipy.special import sph_harm
 
-from .. import AnalysisError
 
 NEIGHBOURS = 12          # nearest neighbours per grain (a cut-off radius makes q_l depend on it)
 BOND_THRESHOLD = 0.7     # ten Wolde: a bond is crystal-like when d6(i, j) > 0.7 ...
@@ -83,27 +80,3 @@ def order_parameters(grains):
     result["crystal_bonds"] = float(bond_counts.mean())
     result["largest_crystal"] = largest_cluster(mask, neighbours)
     return result
-
-
-def main(argv=None):
-    from ..io.readers import read_summary
-    from ..io.state import load_state
-    parser = argparse.ArgumentParser(prog="python3 -m isopack_analysis.order", description=__doc__.split("\n\n")[0])
-    parser.add_argument("run_dir")
-    parser.add_argument("states", nargs="*", help="state names (default: all of summary.tsv)")
-    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
-    try:
-        states = args.states or [row["state"] for row in read_summary(args.run_dir)]
-        print("state\tphi\tq4\tq6\tQ6\tcrystal_fraction\tcrystal_bonds\tlargest_crystal")
-        for state in states:
-            grains, _ = load_state(args.run_dir, state)
-            values = order_parameters(grains)
-            phi = np.sum(4.0 / 3.0 * np.pi * grains.radii ** 3) / grains.volume
-            print(f"{state}\t{phi:.5f}\t{values['q4']:.4f}\t{values['q6']:.4f}\t{values['Q6']:.4f}\t"
-                  f"{values['crystal_fraction']:.4f}\t{values['crystal_bonds']:.3f}\t{values['largest_crystal']}")
-    except AnalysisError as error:
-        sys.exit(f"isopack_analysis.order: {error}")
-
-
-if __name__ == "__main__":
-    main()

@@ -10,17 +10,15 @@ the modulus the probe measures: B = d(sigma_mean)/(3 e) for the volumetric strai
 (d sigma_aa - d sigma_bb)/(4 e) for the deviatoric (e, -e) on the axes a, b, the isotropic value of
 which is G.
 """
-import argparse
 import csv
 import os
-import sys
 
 import numpy as np
 
 from .. import AnalysisError
 from .moduli import contact_network, stiffness
 from ..io.readers import read_dump, GRAIN_REQUIRED, CONTACT_REQUIRED
-from ..io.state import Material, contacts_from_snapshot, grains_from_snapshot
+from ..io.state import contacts_from_snapshot, grains_from_snapshot
 
 STRESS_COLUMNS = ("pxx", "pyy", "pzz", "pyz", "pxz", "pxy")    # Voigt order; LAMMPS's sign: compression > 0
 STRAIN_COLUMNS = ("exx", "eyy", "ezz")
@@ -72,26 +70,3 @@ def comparison(out_dir, material):
         rows.append((row["probe"], float(np.max(np.abs(strain))), int(row["steps"]), mine, matrix, mine / matrix - 1,
                      float(np.linalg.norm(measured - predicted) / np.linalg.norm(predicted))))
     return rows
-
-
-def main(argv=None):
-    parser = argparse.ArgumentParser(prog="isopack_analysis.probe", description=__doc__.split("\n\n")[0])
-    parser.add_argument("out", metavar="OUT", help="the probe deck's dir")
-    parser.add_argument("--E", type=float, default=70e9, help="Young's modulus of the deck, Pa")
-    parser.add_argument("--nu", type=float, default=0.3, help="Poisson's ratio of the deck")
-    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
-    try:
-        rows = comparison(args.out, Material(args.E, args.nu))
-    except AnalysisError as error:
-        print(f"probe: error: {error}", file=sys.stderr)
-        return 2
-    print("| probe | strain | steps | probe (MPa) | matrix (MPa) | difference | stress change vs C eps |")
-    print("|---|---|---|---|---|---|---|")
-    for name, amplitude, steps, mine, matrix, difference, whole in rows:
-        print(f"| {name} | {amplitude:.0e} | {steps} | {mine / 1e6:.5g} | {matrix / 1e6:.5g} | {difference:+.2e} | "
-              f"{whole:.2e} |")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

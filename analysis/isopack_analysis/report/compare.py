@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-only
 """Does a relaxation scheme change the states? (issue 13, item 6; doc/validation.md, "Relaxation schemes").
 
-    python3 -m isopack_analysis.compare REF RUN [RUN ...] [--scale RUN ...] [--series A D ...] [--states]
-    python3 -m isopack_analysis.compare REF RUN [RUN ...] --contacts STATE
+    isopack-analysis compare REF RUN [RUN ...] [--scale RUN ...] [--series A D ...] [--states]
+    isopack-analysis compare REF RUN [RUN ...] --contacts STATE
 
 REF and every RUN are run directories of the same study (same beads, seeds, series) made with
 different deck variables, e.g. `./isopack study ... --var relax fire`. State by state (series, index
@@ -29,7 +29,7 @@ import numpy as np
 
 from ..measure.cycles import sample_average
 from .landmarks import complete_cycles
-from ..io.readers import read_dump, read_summary, state_paths
+from ..io.readers import read_dump, read_summary_rows, state_paths
 from ..io.summary import STEM
 from .formatting import DIFFERENCE_DIGITS as DIGITS
 
@@ -48,7 +48,7 @@ def state_key(name):
 def values_by_state(run_dir, series=None):
     """{(series, state): {quantity: {sample: value}}}, with 'dphi' under (series, 'cycle') and the
     steps of every state."""
-    rows = read_summary(run_dir)
+    rows = read_summary_rows(run_dir)
     table = {}
     for row in rows:
         key = state_key(row["state"])
@@ -174,7 +174,7 @@ def contact_difference(reference, other, carrying_force):
 
 
 def contact_lines(reference_dir, run_dirs, state, tol_force=1e-4):
-    rows = [r for r in read_summary(reference_dir) if r["state"] == state]
+    rows = [r for r in read_summary_rows(reference_dir) if r["state"] == state]
     if not rows:
         raise ValueError(f"{reference_dir}: no state {state} in summary.tsv")
     carrying_force = tol_force * rows[0]["P"] * rows[0]["diameter"] ** 2
@@ -184,7 +184,7 @@ def contact_lines(reference_dir, run_dirs, state, tol_force=1e-4):
              "| run | steps | force-carrying contacts not in both | max abs(dN) / mean N | max abs(dT) / mean N | sliding |",
              "|---|---|---|---|---|---|"]
     for run_dir in run_dirs:
-        steps = [r["steps"] for r in read_summary(run_dir) if r["state"] == state]
+        steps = [r["steps"] for r in read_summary_rows(run_dir) if r["state"] == state]
         differ, normal, tangential, sliding = contact_difference(reference, read_contacts(run_dir, state),
                                                                  carrying_force)
         lines.append(f"| {run_dir} | {int(steps[0]) if steps else '-'} | {differ} | {normal:.1e} | "
@@ -193,7 +193,7 @@ def contact_lines(reference_dir, run_dirs, state, tol_force=1e-4):
 
 
 def parse(argv):
-    parser = argparse.ArgumentParser(prog="python3 -m isopack_analysis.compare", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="isopack-analysis compare", description=__doc__.split("\n\n")[0])
     parser.add_argument("reference", help="run directory of the reference (relax paper)")
     parser.add_argument("runs", nargs="+", help="run directories to judge against it")
     parser.add_argument("--scale", nargs="*", default=[], help="runs of the reference's dynamics changed "

@@ -53,7 +53,7 @@ def cycle_ends(states):
     """(assembled row, last row) of one sample's states (in state order) if its cycle is complete: the
     last state is a `down` state back at the pressure of the assembled state; else None. The one
     definition of "after the cycle" (z* after it, the change of Phi over it) for these lines,
-    compare.py and the jobs table of a dataset (rows as read_summary or dataset.read_table gives them)."""
+    compare.py and the jobs table of a dataset (rows as read_summary_rows or dataset.read_table gives them)."""
     start = next((row for row in states if row["leg"] == "assemble"), None)
     if start and states[-1]["leg"] == "down" and math.isclose(float(states[-1]["P"]), float(start["P"]),
                                                               rel_tol=1e-6):

@@ -2,7 +2,7 @@
 """The stress paths' report: figures (path_figures) and the section's tables (stress_paths) of runs, and
 the command line (doc/analysis.md, "Stress paths"):
 
-    python3 -m isopack_analysis.path_report RUN [RUN...] [--out DIR] [--window 0.33]
+    isopack-analysis path-report RUN [RUN...] [--out DIR] [--window 0.33]
 """
 import argparse
 import os
@@ -29,7 +29,7 @@ def paths_analysis(run_dirs, out_dir, window=DEFAULT_WINDOW):
 # ---------------------------------------------------------------- command line
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="isopack_analysis.path_report",
+    parser = argparse.ArgumentParser(prog="isopack-analysis path-report",
                                      description="Peak and critical states, K0, figures of the stress paths in "
                                                  "RUN/paths.tsv (doc/analysis.md, \"Stress paths\").")
     parser.add_argument("runs", nargs="+", metavar="RUN")
