@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""Cost of the stiffness-matrix moduli (analysis/isopack_analysis/moduli.py, doc/moduli.md) on a 4000-grain state and on
+"""Cost of the stiffness-matrix moduli (analysis/isopack_analysis/measure/moduli.py, doc/moduli.md) on a 4000-grain state and on
 its 2 x 2 x 2 replica (32 000 grains, the same periodic equilibrium state, so the same moduli).
 
     /usr/bin/python3 bench/bench_moduli.py [RUN_DIR STATE]      # default results/n4000-D D-1-00-assemble
@@ -17,8 +17,8 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(
 
 import numpy as np  # noqa: E402
 
-from isopack_analysis import moduli  # noqa: E402
-from isopack_analysis.state import Material, load_state, replicate  # noqa: E402
+from isopack_analysis.measure import moduli  # noqa: E402
+from isopack_analysis.io.state import Material, load_state, replicate  # noqa: E402
 
 GLASS = Material(70e9, 0.3)
 

@@ -18,7 +18,8 @@ import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "analysis"))
-from isopack_analysis import launch, readers    # noqa: E402
+from isopack_analysis.campaign import launch
+from isopack_analysis.io import readers    # noqa: E402
 
 # the quick settings of tests/python/test_decks.py: a small cycle in a minute or two
 QUICK = {"tol_force": 1e-3, "tol_stress": 1e-3, "tol_energy": 1e-6, "dtfrac": 0.1, "thermo_every": 20000}

@@ -21,14 +21,14 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "analysis"))
 
-from isopack_analysis import summary  # noqa: E402
+from isopack_analysis.io import summary  # noqa: E402
 
 PAGE = 4096
 SUFFIXES = (".restart", ".grains", ".contacts", ".check", ".row")
 
 
 def study_command(run_dir, n):
-    return [sys.executable, "-m", "isopack_analysis.study", "--series", "A", "--samples", "1", "--n", str(n),
+    return [sys.executable, "-m", "isopack_analysis", "study", "--series", "A", "--samples", "1", "--n", str(n),
             "--pmax", "3.1622776601683795e4", "--jobs", "1", "--quiet", "--var", "thermo_every", "1000000",
             "--out", run_dir]
 

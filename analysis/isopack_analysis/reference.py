@@ -24,7 +24,7 @@ ASSEMBLING = {
 }
 
 # Section III B: numbers reported along the cycle (P up to 100 MPa and back), for the cycle landmarks
-# the drivers print (analysis/isopack_analysis/landmarks.py).
+# the drivers print (analysis/isopack_analysis/report/landmarks.py).
 CYCLE = {
     "max_pressure": 100e6,
     "zstar_at_max": {"A": 7.3, "C": 7.3},

@@ -29,7 +29,7 @@ def fixture_run():
 @pytest.fixture(scope="session")
 def analysed_fixture(tmp_path_factory):
     """The whole command line once on the fixture run: report, tables, every figure."""
-    from isopack_analysis.cli import main
+    from isopack_analysis.cli.report import main
     out = str(tmp_path_factory.mktemp("analysis"))
     assert main([FIXTURE_RUN, "--out", out]) == 0
     return out

@@ -5,7 +5,7 @@ test_path_decks.py, test_probe.py, ...): the quick settings, one deck's run, and
 import os
 import subprocess
 
-from isopack_analysis import launch
+from isopack_analysis.campaign import launch
 
 LMP = os.environ.get("ISOPACK_LMP")
 # Small and quick: loose tolerances, a large time step fraction and a fast approach to jamming.

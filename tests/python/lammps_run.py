@@ -12,8 +12,8 @@ import subprocess
 import numpy as np
 import pytest
 
-from isopack_analysis.launch import mpi_prefix
-from isopack_analysis.readers import read_dump
+from isopack_analysis.campaign.launch import mpi_prefix
+from isopack_analysis.io.readers import read_dump
 
 
 def lammps_command(ranks):

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""analysis/isopack_analysis/backbone.py: the recursive backbone rule on contact graphs whose answer is
+"""analysis/isopack_analysis/measure/backbone.py: the recursive backbone rule on contact graphs whose answer is
 known, the Hertz contacts recomputed from positions against eq. (1), and k = 1 against compute packing's
 own x0 and z* (the C++ measurement of the same states, from their dumps or the dataset's positions)."""
 import os
@@ -7,9 +7,10 @@ import os
 import numpy as np
 import pytest
 
-from isopack_analysis import backbone
-from isopack_analysis.readers import read_summary_rows
-from isopack_analysis.state import Grains
+from isopack_analysis.cli.measures import backbone_main
+from isopack_analysis.measure import backbone
+from isopack_analysis.io.readers import read_summary_rows
+from isopack_analysis.io.state import Grains
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 FIXTURE_RUN = os.path.join(ROOT, "tests", "python", "fixtures", "run")
@@ -82,7 +83,7 @@ def test_one_contact_rule_gives_compute_packings_x0_from_the_datasets_positions(
 
 def test_rules_below_one_are_refused_by_name(capsys):
     with pytest.raises(SystemExit):
-        backbone.main([FIXTURE_RUN, "--rules", "1", "0"])
+        backbone_main([FIXTURE_RUN, "--rules", "1", "0"])
     assert "--rules expects integers >= 1, got 1 0" in capsys.readouterr().err
 
 
@@ -93,12 +94,12 @@ def test_a_higher_threshold_drops_weak_contacts_and_a_negative_one_is_refused(ca
     strict = backbone.state_contacts(FIXTURE_RUN, row, threshold=1.0)    # N > P a^2: about the mean force
     assert 0 < len(strict[0]) < len(default[0])
     with pytest.raises(SystemExit):
-        backbone.main([FIXTURE_RUN, "--threshold", "-1"])
+        backbone_main([FIXTURE_RUN, "--threshold", "-1"])
     assert "--threshold expects a number >= 0 (in P a^2), got -1" in capsys.readouterr().err
 
 
 def test_a_state_nobody_has_is_named(tmp_path, capsys):
     (tmp_path / "summary.tsv").write_text(open(os.path.join(FIXTURE_RUN, "summary.tsv")).read())
     with pytest.raises(SystemExit) as stop:
-        backbone.main([str(tmp_path)])
+        backbone_main([str(tmp_path)])
     assert "no equilibrated state '*-00-assemble' with dumps or stored positions" in str(stop.value)

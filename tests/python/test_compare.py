@@ -1,12 +1,12 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""isopack_analysis.compare: a shift of the means beyond their standard errors is found, sampling noise is
+"""isopack-analysis compare: a shift of the means beyond their standard errors is found, sampling noise is
 not, the scale runs bound what counts as immaterial, and ΔΦ over the cycle is last minus assembled."""
 import os
 
 import numpy as np
 import pytest
 
-from isopack_analysis import compare
+from isopack_analysis.report import compare
 
 COLUMNS = ["series", "sample", "leg", "P", "state", "E", "nu", "steps"] + list(compare.QUANTITIES)
 LEGS = [("00", "assemble", 1e4), ("01", "up", 3.16e4), ("02", "down", 1e4)]

@@ -12,9 +12,9 @@ import subprocess
 import pytest
 
 from lammps_run import lammps_command, plugin_line, printed_values, run_deck, state_deck, write_data
-from isopack_analysis.metrics import state_metrics
-from isopack_analysis.readers import read_summary_rows, state_paths
-from isopack_analysis.state import Material, load_state
+from isopack_analysis.measure.metrics import state_metrics
+from isopack_analysis.io.readers import read_summary_rows, state_paths
+from isopack_analysis.io.state import Material, load_state
 
 STATE = "A0-1-00-assemble"
 # compute packing's global vector, 1-based (doc/compute_packing.md) -> the Python name

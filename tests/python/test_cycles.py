@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from scipy.integrate import trapezoid
 
-from isopack_analysis.cycles import (branches, closing_gap, energy_balance, homogeneous_prediction,
+from isopack_analysis.measure.cycles import (branches, closing_gap, energy_balance, homogeneous_prediction,
                                      irreversible_compaction, pair_set, sample_average)
-from isopack_analysis.state import Grains
-from isopack_analysis.structure import pair_gaps
+from isopack_analysis.io.state import Grains
+from isopack_analysis.measure.structure import pair_gaps
 
 MODULUS = 70e9 / (1 - 0.09)
 
@@ -92,9 +92,9 @@ def test_sample_average_is_mean_and_sample_deviation():
 
 
 def test_prediction_without_rescaling_gives_back_the_measured_state(fixture_run):
-    from isopack_analysis.metrics import solid_fraction, virial_pressure
-    from isopack_analysis.readers import read_summary_rows
-    from isopack_analysis.state import load_state
+    from isopack_analysis.measure.metrics import solid_fraction, virial_pressure
+    from isopack_analysis.io.readers import read_summary_rows
+    from isopack_analysis.io.state import load_state
     row = read_summary_rows(fixture_run)[0]
     grains, contacts = load_state(fixture_run, row["state"])
     pairs = pair_set(grains, *pair_gaps(grains, 0.1 * grains.mean_diameter), MODULUS)

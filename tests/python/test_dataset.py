@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""Reference datasets (analysis/isopack_analysis/dataset.py): the export of the fixture run analyses as the run does."""
+"""Reference datasets (analysis/isopack_analysis/campaign/export.py): the export of the fixture run analyses as the run does."""
 import csv
 import os
 import shutil
@@ -11,15 +11,18 @@ import zipfile
 import numpy as np
 import pytest
 
-from isopack_analysis import AnalysisError, analyse, curves, landmarks, readers
-from isopack_analysis.analyse import analyse_runs, compact_path
-from isopack_analysis.dataset import (JOB_COLUMNS, MODULI_COLUMNS, TABLE_BEGIN, TABLE_END, cycle_complete,
-                                      export, main, run_provenance)
-from isopack_analysis.figures import FORCE_BINS
-from isopack_analysis.readers import read_summary_rows
-from isopack_analysis.report import landmark_lines
-from isopack_analysis.state import Contacts, Grains, load_state, wrap
-from isopack_analysis.tables import checks, energy_rows, table_one, write_states, write_table_one
+from isopack_analysis import AnalysisError
+from isopack_analysis.campaign.export import cycle_complete, export, main, run_provenance
+from isopack_analysis.io import readers
+from isopack_analysis.io.dataset import JOB_COLUMNS, MODULI_COLUMNS, TABLE_BEGIN, TABLE_END
+from isopack_analysis.io.readers import read_summary_rows
+from isopack_analysis.io.state import Contacts, Grains, load_state, wrap
+from isopack_analysis.measure import analyse, curves
+from isopack_analysis.measure.analyse import analyse_runs, compact_path
+from isopack_analysis.report import landmarks
+from isopack_analysis.report.figures import FORCE_BINS
+from isopack_analysis.report.report import landmark_lines
+from isopack_analysis.report.tables import checks, energy_rows, table_one, write_states, write_table_one
 from conftest import PYTHON_DIR, ROOT
 
 REFERENCE_STATES = {"A-1-00-assemble", "A-1-02-up", "A-2-00-assemble", "A-2-02-up", "A0-1-00-assemble", "A0-1-02-up"}
@@ -142,7 +145,7 @@ def test_missing_state_file_of_a_dataset_is_named(tmp_path, exported, capsys):
     os.remove(compact_path(str(dest), "A-2-01-up"))
     with pytest.raises(AnalysisError, match=r"states/A-2-01-up\.npz: file missing, and no dumps"):
         analyse_runs([str(dest)])
-    from isopack_analysis.cli import main as analysis_main
+    from isopack_analysis.cli.report import main as analysis_main
     assert analysis_main([str(dest)]) == 2
     assert "A-2-01-up.npz: file missing" in capsys.readouterr().err
 
@@ -171,15 +174,15 @@ def test_export_bad_input_is_one_line(tmp_path, fixture_run, capsys):
 
 
 def test_command_lines_export_and_analyse_a_dataset(tmp_path, fixture_run, analysed_fixture):
-    """python -m isopack_analysis.dataset export, then python -m isopack_analysis DEST: the report of the dumps' Table I
+    """isopack-analysis dataset export, then isopack-analysis report DEST: the report of the dumps' Table I
     and cycle landmarks."""
     dest = str(tmp_path / "n100")
     environment = {**os.environ, "PYTHONPATH": PYTHON_DIR}
-    exported = subprocess.run([sys.executable, "-m", "isopack_analysis.dataset", "export", fixture_run, dest], cwd=ROOT,
+    exported = subprocess.run([sys.executable, "-m", "isopack_analysis", "dataset", "export", fixture_run, dest], cwd=ROOT,
                               capture_output=True, text=True, env=environment)
     assert exported.returncode == 0, exported.stderr
     assert "15 states exported (0 replaced)" in exported.stdout
-    analysed = subprocess.run([sys.executable, "-m", "isopack_analysis", dest], cwd=ROOT, capture_output=True,
+    analysed = subprocess.run([sys.executable, "-m", "isopack_analysis", "report", dest], cwd=ROOT, capture_output=True,
                               text=True, env=environment)
     assert analysed.returncode == 0, analysed.stderr
     report = open(os.path.join(dest, "analysis", "report.md")).read()

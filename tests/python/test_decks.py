@@ -13,7 +13,15 @@ import time
 import numpy as np
 import pytest
 
-from isopack_analysis import deckvars, jobs, launch, paths, progress, readers, runner, runrecord, summary
+from isopack_analysis.campaign import deckvars
+from isopack_analysis.campaign import jobs
+from isopack_analysis.campaign import launch
+from isopack_analysis.campaign import paths
+from isopack_analysis.campaign import progress
+from isopack_analysis.io import readers
+from isopack_analysis.campaign import runner
+from isopack_analysis.campaign import runrecord
+from isopack_analysis.io import summary
 from deck_run import ASSEMBLE, CYCLE, LMP, N_BEADS, QUICK, deck
 
 pytestmark = pytest.mark.skipif(not LMP, reason="ISOPACK_LMP is not set: run through ./isopack test, or "
@@ -337,7 +345,7 @@ def test_decompression_that_broke_the_network_no_longer_does(tmp_path, imax_cont
     ("cycle.lmp", "relax", "FIRE"), ("assemble.lmp", "relax_cundall", "1"),
 ])
 def test_decks_and_drivers_refuse_a_variable_in_the_same_words(tmp_path, deck_name, name, value, ranks):
-    """check_variables (C++, in the decks, on every rank) and isopack_analysis.deckvars (the drivers' --var)."""
+    """check_variables (C++, in the decks, on every rank) and isopack_analysis.campaign.deckvars (the drivers' --var)."""
     if ranks == 2 and shutil.which("mpirun") is None:
         pytest.skip("mpirun is not installed")
     (expected,) = deckvars.problems({name: value}, [deck_name])

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""isopack_analysis.fabric, the Python twin of compute contact/fabric: analytic direction sets, an
+"""isopack_analysis.measure.fabric, the Python twin of compute contact/fabric: analytic direction sets, an
 independent numpy sum on every fixture state, and the compute itself on fixture states (at 1 and 2
 ranks; skipped without the project's LAMMPS, see lammps_run.py)."""
 import itertools
@@ -10,10 +10,10 @@ import pytest
 
 from conftest import ROOT
 from lammps_run import printed_values, run_deck, state_deck, write_data
-from isopack_analysis.fabric import NAMES, anisotropy, contact_normals, fabric_of_contacts, fabric_of_state
-from isopack_analysis.metrics import rattler_mask, state_metrics
-from isopack_analysis.readers import read_summary_rows, state_paths
-from isopack_analysis.state import Material, load_state
+from isopack_analysis.measure.fabric import NAMES, anisotropy, contact_normals, fabric_of_contacts, fabric_of_state
+from isopack_analysis.measure.metrics import rattler_mask, state_metrics
+from isopack_analysis.io.readers import read_summary_rows, state_paths
+from isopack_analysis.io.state import Material, load_state
 
 THIRD = {"xx": 1 / 3, "yy": 1 / 3, "zz": 1 / 3, "yz": 0.0, "xz": 0.0, "xy": 0.0, "anisotropy": 0.0}
 

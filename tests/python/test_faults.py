@@ -14,7 +14,7 @@ import uuid
 import pytest
 
 from deck_run import CYCLE, LMP, QUICK, deck
-from isopack_analysis import summary
+from isopack_analysis.io import summary
 
 PAGE = 4096
 START = "A-1-00-assemble"
@@ -243,7 +243,7 @@ def test_a_missing_middle_state_does_not_rewrite_the_later_ones(complete_cycle, 
 
 def test_the_manifest_is_the_crc_python_computes(complete_cycle):
     """src/whole_files.h's CRC-32 against zlib's (statefiles.py): independent implementations."""
-    from isopack_analysis import statefiles
+    from isopack_analysis.io import statefiles
     for row in summary.read_rows(complete_cycle):
         stem = os.path.join(complete_cycle, "states", row[summary.SUMMARY_COLUMNS.index("state")])
         listed = statefiles.manifest(stem)

@@ -8,8 +8,8 @@ import sys
 import pytest
 
 from isopack_analysis import AnalysisError
-from isopack_analysis.cli import main
-from isopack_analysis.readers import read_dump, read_summary_rows
+from isopack_analysis.cli.report import main
+from isopack_analysis.io.readers import read_dump, read_summary_rows
 from conftest import PYTHON_DIR, ROOT
 
 DUMP = """ITEM: TIMESTEP
@@ -71,7 +71,7 @@ def test_summary_missing_column_is_named(tmp_path):
 
 
 def test_empty_directory_exits_2_with_one_line(tmp_path):
-    result = subprocess.run([sys.executable, "-m", "isopack_analysis", str(tmp_path)], cwd=ROOT, capture_output=True,
+    result = subprocess.run([sys.executable, "-m", "isopack_analysis", "report", str(tmp_path)], cwd=ROOT, capture_output=True,
                             text=True, env={**os.environ, "PYTHONPATH": PYTHON_DIR})
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()

@@ -4,9 +4,9 @@
 import numpy as np
 import pytest
 
-from isopack_analysis.metrics import state_metrics, virial_pressure
-from isopack_analysis.readers import read_summary_rows
-from isopack_analysis.state import Contacts, Grains, Material, load_state
+from isopack_analysis.measure.metrics import state_metrics, virial_pressure
+from isopack_analysis.io.readers import read_summary_rows
+from isopack_analysis.io.state import Contacts, Grains, Material, load_state
 
 GLASS = Material(70e9, 0.3)
 ALPHA_T = (2 - 2 * 0.3) / (2 - 0.3)

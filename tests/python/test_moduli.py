@@ -10,9 +10,11 @@ import shutil
 import numpy as np
 import pytest
 
-from isopack_analysis import moduli
-from isopack_analysis.readers import read_summary_rows
-from isopack_analysis.state import Contacts, Grains, Material, load_state, replicate
+from isopack_analysis.measure import moduli
+from isopack_analysis.measure import stiffness_matrix
+from isopack_analysis.measure.stiffness_matrix import VOIGT
+from isopack_analysis.io.readers import read_summary_rows
+from isopack_analysis.io.state import Contacts, Grains, Material, load_state, replicate
 from conftest import fcc_positions
 
 GLASS = Material(70e9, 0.3)
@@ -49,7 +51,7 @@ def crystal_stiffnesses(spacing):
 
 
 def computed(grains, contacts, stiffness_ratio=GLASS.stiffness_ratio):
-    return moduli.stiffness(moduli.contact_network(grains, contacts, stiffness_ratio))
+    return moduli.stiffness(stiffness_matrix.contact_network(grains, contacts, stiffness_ratio))
 
 
 def test_simple_cubic_crystal_has_its_affine_moduli():
@@ -102,7 +104,7 @@ def test_fcc_crystal_has_its_affine_moduli():
 
 
 def test_the_crystals_are_at_the_imposed_pressure():
-    from isopack_analysis.metrics import virial_pressure
+    from isopack_analysis.measure.metrics import virial_pressure
     for pressure, contacts_per_grain, volume_factor, lattice in (
             (1e5, 3, 1.0, lambda d: (np.array(np.meshgrid(*[np.arange(3)] * 3)).reshape(3, -1).T * d, np.full(3, 3 * d))),
             (1e6, 6, 1.0 / np.sqrt(2.0), lambda d: fcc_positions(3, d))):
@@ -125,7 +127,7 @@ def random_motion(network, rng):
 def contact_displacements(network, strain, translation, rotation):
     """doc/model.md section 2: delta = eps r + u_i - u_j - (l_i theta_i + l_j theta_j) x n."""
     tensor = np.zeros((3, 3))
-    for k, (a, b) in enumerate(moduli.VOIGT):
+    for k, (a, b) in enumerate(VOIGT):
         tensor[a, b] = tensor[b, a] = strain[k] if a == b else strain[k] / 2
     n = network.normal
     arms = network.lever_i[:, None] * rotation[network.i] + network.lever_j[:, None] * rotation[network.j]
@@ -134,12 +136,12 @@ def contact_displacements(network, strain, translation, rotation):
 
 def test_stiffness_matrix_is_the_energy_of_the_contact_displacements(fixture_run):
     grains, contacts = fixture_state(fixture_run)
-    network = moduli.contact_network(grains, contacts, GLASS.stiffness_ratio)
-    blocks = moduli.stiffness_blocks(network)
+    network = stiffness_matrix.contact_network(grains, contacts, GLASS.stiffness_ratio)
+    blocks = stiffness_matrix.stiffness_blocks(network)
     rng = np.random.default_rng(3)
     strain, translation, rotation = random_motion(network, rng)
     delta = contact_displacements(network, strain, translation, rotation)
-    energy = 0.5 * np.einsum("ci,cij,cj->", delta, moduli.contact_stiffness(network), delta)
+    energy = 0.5 * np.einsum("ci,cij,cj->", delta, stiffness_matrix.contact_stiffness(network), delta)
     q = np.column_stack([translation, rotation]).ravel()
     quadratic = 0.5 * (q @ (blocks.qq @ q) + 2 * q @ (blocks.qe @ strain) + strain @ blocks.ee @ strain)
     assert quadratic == pytest.approx(energy, rel=1e-12)
@@ -149,7 +151,7 @@ def test_stiffness_matrix_is_the_energy_of_the_contact_displacements(fixture_run
 def test_a_rigid_rotation_of_a_contact_pair_strains_no_contact(fixture_run):
     """With the lever arms R - h/2 (l_i + l_j = d) u = w x x, theta = w is a zero mode of every contact."""
     grains, contacts = fixture_state(fixture_run)
-    network = moduli.contact_network(grains, contacts, GLASS.stiffness_ratio)
+    network = stiffness_matrix.contact_network(grains, contacts, GLASS.stiffness_ratio)
     spin = np.array([0.3, -1.1, 0.7])
     # each contact on its own: i at the origin, j at -r
     delta = np.cross(spin, network.branch) - np.cross((network.lever_i + network.lever_j)[:, None] * spin,
@@ -162,7 +164,7 @@ def test_a_rigid_rotation_of_a_contact_pair_strains_no_contact(fixture_run):
 def dense_relaxed(network):
     """C from a dense pseudo-inverse of K_qq on every degree of freedom of every grain of the network:
     no pruning, no held translation, no removed rotation. Rotations as arcs (a theta) for the cut-off."""
-    blocks = moduli.stiffness_blocks(network)
+    blocks = stiffness_matrix.stiffness_blocks(network)
     scale = np.tile(np.concatenate([np.ones(3), np.full(3, 1.0 / network.diameter)]), network.count)
     qq = blocks.qq.toarray() * scale[:, None] * scale[None, :]
     qe = blocks.qe.toarray() * scale[:, None]
@@ -181,7 +183,7 @@ def test_disordered_packing_with_rattlers_matches_the_dense_pseudo_inverse(fixtu
     grains, contacts = fixture_state(fixture_run, state)
     row = next(r for r in read_summary_rows(fixture_run) if r["state"] == state)
     assert row["x0"] > 0 or state != "A-1-00-assemble"    # the assembled state has a rattler
-    network = moduli.contact_network(grains, contacts, stiffness_ratio)
+    network = stiffness_matrix.contact_network(grains, contacts, stiffness_ratio)
     assert network.count < grains.count or row["x0"] == 0    # grains without contact are not in it
     result = moduli.stiffness(network)
     assert result.residual < 1e-9
@@ -220,7 +222,7 @@ def test_zero_modes_of_a_grain_are_removed_and_change_nothing(directions, grain_
     grains, contacts = simple_cubic()
     reduced = keep_only(grains, contacts, 13, np.array(directions, float))
     assert reduced.count == contacts.count - 6 + len(directions)
-    network = moduli.contact_network(grains, reduced, GLASS.stiffness_ratio)
+    network = stiffness_matrix.contact_network(grains, reduced, GLASS.stiffness_ratio)
     result = moduli.stiffness(network)
     assert result.removed_modes == 3 + grain_modes    # the held translation, and the grain's own
     assert result.load_bearing == reduced.count - (1 if len(directions) == 1 else 0)
@@ -244,7 +246,7 @@ def test_a_network_that_spans_nothing_has_no_relaxed_stiffness(fixture_run):
 def voigt_tensor(c):
     """The fourth-order tensor of a Voigt stiffness (engineering shears: C_ijkl = C_IJ)."""
     index = {}
-    for k, (a, b) in enumerate(moduli.VOIGT):
+    for k, (a, b) in enumerate(VOIGT):
         index[(a, b)] = index[(b, a)] = k
     tensor = np.zeros((3, 3, 3, 3))
     for a, b, c_, d in np.ndindex(3, 3, 3, 3):
@@ -254,7 +256,7 @@ def voigt_tensor(c):
 
 def test_moduli_are_invariant_under_a_rigid_rotation_of_the_state(fixture_run):
     grains, contacts = fixture_state(fixture_run, "A-1-01-up")
-    network = moduli.contact_network(grains, contacts, GLASS.stiffness_ratio)
+    network = stiffness_matrix.contact_network(grains, contacts, GLASS.stiffness_ratio)
     rotation, _ = np.linalg.qr(np.random.default_rng(7).normal(size=(3, 3)))
     original, turned = moduli.stiffness(network), moduli.stiffness(network.rotated(rotation))
     for name in ("bulk_modulus", "shear_modulus", "anisotropy"):
@@ -263,7 +265,7 @@ def test_moduli_are_invariant_under_a_rigid_rotation_of_the_state(fixture_run):
             assert f(getattr(turned, part)) == pytest.approx(f(getattr(original, part)), rel=1e-9)
     tensor, index = voigt_tensor(original.relaxed)
     rotated = np.einsum("ia,jb,kc,ld,abcd->ijkl", rotation, rotation, rotation, rotation, tensor)
-    expected = np.array([[rotated[a, b, c, d] for c, d in moduli.VOIGT] for a, b in moduli.VOIGT])
+    expected = np.array([[rotated[a, b, c, d] for c, d in VOIGT] for a, b in VOIGT])
     assert_same_stiffness(turned.relaxed, expected, rel=1e-9)
 
 
@@ -271,7 +273,7 @@ def test_a_replicated_state_has_the_same_moduli(fixture_run):
     grains, contacts = fixture_state(fixture_run, "A-1-02-up")
     big_grains, big_contacts = replicate(grains, contacts)
     assert big_grains.count == 8 * grains.count and big_contacts.count == 8 * contacts.count
-    from isopack_analysis.metrics import overlap_mismatch
+    from isopack_analysis.measure.metrics import overlap_mismatch
     assert overlap_mismatch(big_grains, big_contacts) < 1e-12
     small, big = computed(grains, contacts), computed(big_grains, big_contacts)
     assert_same_stiffness(big.relaxed, small.relaxed, rel=1e-8)
@@ -295,7 +297,7 @@ def deck_run(tmp_path, fixture_run):
 
 
 def test_the_analysis_writes_the_moduli_into_its_own_summary_and_never_into_the_run(tmp_path, fixture_run):
-    from isopack_analysis.cli import main
+    from isopack_analysis.cli.report import main
     run = deck_run(tmp_path, fixture_run)
     before = {name: (tmp_path / "run" / name).read_bytes() for name in ("summary.tsv",)}
     states_before = sorted(os.listdir(tmp_path / "run" / "states"))

@@ -1,11 +1,11 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""analysis/isopack_analysis/order.py against the analytic bond order of perfect lattices and of an ideal gas."""
+"""analysis/isopack_analysis/measure/order.py against the analytic bond order of perfect lattices and of an ideal gas."""
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from isopack_analysis.order import bond_harmonics, nearest_neighbours, order_parameters, rotational_invariant
-from isopack_analysis.state import Grains
+from isopack_analysis.measure.order import bond_harmonics, nearest_neighbours, order_parameters, rotational_invariant
+from isopack_analysis.io.state import Grains
 
 
 def lattice(basis, cells, spacing=1.0):

@@ -5,7 +5,7 @@ import os
 
 import pytest
 
-from isopack_analysis.figures import FIGURES
+from isopack_analysis.report.figures import FIGURES
 
 
 @pytest.mark.parametrize("stem", sorted(FIGURES))
@@ -37,7 +37,7 @@ def test_table_one_has_the_run_next_to_the_paper(analysed_fixture, fixture_run):
                                                                  1.53, 0.0, 0.0]
         assert paper["Z2_std"] == paper["M1_std"] == paper["M2_std"] == ""    # the paper gives none
     with open(os.path.join(analysed_fixture, "table1.md")) as handle:
-        assert "| A | paper II | 5 | 10 | 0.6370 ± 0.0002 | 6.074 ± 0.002 | 1.30 ± 0.20 | 1.530 | 0.000 | 0.000 |\n" \
+        assert "| A | paper II | 5 | 10 | 0.6370 ± 0.0002 | 6.074 ± 0.002 | 1.3 ± 0.2 | 1.530 | 0.000 | 0.000 |\n" \
             in handle.read()
     run = rows[0]
     assert run["samples"] == "2"
@@ -48,6 +48,6 @@ def test_table_one_has_the_run_next_to_the_paper(analysed_fixture, fixture_run):
 
 
 def test_only_option_makes_just_the_named_figure(tmp_path, fixture_run):
-    from isopack_analysis.cli import main
+    from isopack_analysis.cli.report import main
     assert main([fixture_run, "--out", str(tmp_path), "--only", "fig06_dphi_irr"]) == 0
     assert sorted(os.listdir(tmp_path / "figures")) == ["fig06_dphi_irr.pdf", "fig06_dphi_irr.png"]

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-only
 """The stress-path decks (lammps-inputs/triaxial.lmp, shear.lmp, oedometric.lmp; doc/study.md "Stress
 paths") on 100 beads: each records what it promises in paths.tsv and states/, its rows are what the
-dumps give (recomputed by isopack_analysis.stress_paths), a path resumed from its last state continues
+dumps give (recomputed by isopack_analysis.measure.stress_paths), a path resumed from its last state continues
 it as if it had not stopped, a shear runs through a flip of the cell, the oedometric sides do not move,
 and wrong variables stop with a message. The drivers' side (study --path, paths.tsv rebuilt from the
 row files, the run record) is tested without LAMMPS at the end."""
@@ -10,8 +10,12 @@ import os
 import numpy as np
 import pytest
 
-from isopack_analysis import jobs as jobs_module
-from isopack_analysis import runrecord, stress_paths, study, summary
+from isopack_analysis.campaign import jobs as jobs_module
+from isopack_analysis.campaign import runrecord
+from isopack_analysis.io import paths_table
+from isopack_analysis.measure import stress_paths
+from isopack_analysis.campaign import study
+from isopack_analysis.io import summary
 from deck_run import LMP, QUICK, deck
 
 needs_lammps = pytest.mark.skipif(not LMP, reason="ISOPACK_LMP is not set: run through ./isopack test")
@@ -80,7 +84,7 @@ def test_triaxial_path_resumed_from_its_last_state_continues_it(start_state, tmp
     assert [r["state"] for r in one] == [r["state"] for r in two]
     for a, b in zip(one, two):
         for name in summary.PATHS_COLUMNS:
-            if name not in ("wall_s",) + stress_paths.TEXT_COLUMNS:
+            if name not in ("wall_s",) + paths_table.TEXT_COLUMNS:
                 assert b[name] == pytest.approx(a[name], rel=1e-9, abs=1e-12), (a["state"], name)
     output = run_path("triaxial", resumed, start_state, inertia=1e-3, strain_max=0.03, dstrain=0.01)
     assert "nothing to do" in output
@@ -183,7 +187,7 @@ def test_study_with_a_path_runs_the_path_deck_instead_of_the_cycle(capsys, tmp_p
     jobs = study.study_jobs(["A", "D"], 1, 50)
     jobs_module.set_path(jobs, "oedometric")
     assert [j.path_stress for j in jobs] == [1e4, 1e3]    # the start states' pressures by default
-    from isopack_analysis.jobs import job_decks
+    from isopack_analysis.campaign.jobs import job_decks
     assert job_decks(jobs[0]) == ["assemble.lmp", "oedometric.lmp"]
     # --assemble-only assembles only; the same command without it runs the path later
     assert study.main(["--path", "triaxial", "--assemble-only", "--series", "A", "--samples", "1", "--n", "50",

@@ -7,8 +7,10 @@ import os
 
 import pytest
 
-from isopack_analysis import paths, probe
-from isopack_analysis.state import Material
+from isopack_analysis.campaign import paths
+from isopack_analysis.cli.measures import probe_main
+from isopack_analysis.measure import probe
+from isopack_analysis.io.state import Material
 from deck_run import LMP, deck
 
 pytestmark = pytest.mark.skipif(not LMP, reason="ISOPACK_LMP is not set: run through ./isopack test, or "
@@ -31,7 +33,7 @@ def test_probes_agree_with_the_stiffness_matrix(tmp_path, relax):
     for name, amplitude, steps, mine, matrix, difference, _ in rows:
         assert 0 < steps < 2000000, (name, amplitude)
         assert abs(difference) < 0.03, (name, amplitude, mine, matrix)
-    assert probe.main([str(tmp_path)]) == 0
+    assert probe_main([str(tmp_path)]) == 0
 
 
 def test_the_probe_deck_refuses_an_unknown_variable(tmp_path):

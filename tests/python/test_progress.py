@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""The progress lines of the decks: isopack_analysis.progress reads system.lmp's thermo columns by the names of
+"""The progress lines of the decks: isopack_analysis.campaign.progress reads system.lmp's thermo columns by the names of
 fix press/quasistatic's outputs (lammps-inputs/cell_outputs.lmp), not by their positions."""
-from isopack_analysis import progress
+from isopack_analysis.campaign import progress
 
 
 def test_thermo_fields_come_from_the_deck_by_name():

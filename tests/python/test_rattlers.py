@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from isopack_analysis.metrics import rattler_mask, state_metrics
-from isopack_analysis.rattlers import push_one, push_rattlers
-from isopack_analysis.readers import read_summary_rows
-from isopack_analysis.state import Grains, Material, load_state, wrap
-from isopack_analysis.structure import pair_gaps
+from isopack_analysis.measure.metrics import rattler_mask, state_metrics
+from isopack_analysis.measure.rattlers import push_one, push_rattlers
+from isopack_analysis.io.readers import read_summary_rows
+from isopack_analysis.io.state import Grains, Material, load_state, wrap
+from isopack_analysis.measure.structure import pair_gaps
 from conftest import fcc_positions
 
 SPACING = 1e-3

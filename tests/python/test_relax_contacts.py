@@ -9,7 +9,7 @@ frictional equilibrium. The time step is not a dynamics: with dtfrac 0.15 instea
 of the steps) the forces are paper's within 1e-4 of the mean force (measured 3e-5)."""
 import pytest
 
-from isopack_analysis import compare
+from isopack_analysis.report import compare
 from deck_run import LMP, deck
 from test_probe import START
 

@@ -13,7 +13,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from isopack_analysis import launch
+from isopack_analysis.campaign import launch
 
 LMP = os.environ.get("ISOPACK_LMP")
 pytestmark = pytest.mark.skipif(not LMP, reason="ISOPACK_LMP is not set: run through ./isopack test, or "

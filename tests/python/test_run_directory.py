@@ -12,14 +12,21 @@ import time
 import pytest
 
 from conftest import PYTHON_DIR, ROOT
-from isopack_analysis import AnalysisError, demo, drivers, launch, readers, runlock, study, summary
+from isopack_analysis import AnalysisError
+from isopack_analysis.campaign import demo
+from isopack_analysis.campaign import drivers
+from isopack_analysis.campaign import launch
+from isopack_analysis.io import readers
+from isopack_analysis.campaign import runlock
+from isopack_analysis.campaign import study
+from isopack_analysis.io import summary
 
 
 def test_a_second_writer_is_refused_naming_the_first(tmp_path):
     run_dir = str(tmp_path / "R")
     with runlock.held(run_dir, "./isopack study --out R"):
         holder = subprocess.run([sys.executable, "-c", f"import sys; sys.path.insert(0, {PYTHON_DIR!r}); "
-                                 f"from isopack_analysis import runlock; runlock.acquire({run_dir!r}, 'second')"],
+                                 f"from isopack_analysis.campaign import runlock; runlock.acquire({run_dir!r}, 'second')"],
                                 capture_output=True, text=True)
         assert holder.returncode != 0
         assert f"{run_dir} is in use by another run (pid {os.getpid()}" in holder.stderr
@@ -46,7 +53,7 @@ def test_two_studies_started_together_on_one_directory_one_runs(tmp_path):
     run_dir = str(tmp_path / "R")
     env = dict(os.environ, PYTHONPATH=PYTHON_DIR, ISOPACK_LMP="/bin/sleep")    # a solver that waits
     with runlock.held(run_dir, "the first study"):
-        second = subprocess.run([sys.executable, "-m", "isopack_analysis.study", "--series", "A", "--samples", "1",
+        second = subprocess.run([sys.executable, "-m", "isopack_analysis", "study", "--series", "A", "--samples", "1",
                                  "--n", "50", "--pmax", "1e5", "--out", run_dir], capture_output=True, text=True,
                                 env=env, cwd=ROOT)
         assert sorted(os.listdir(run_dir)) == ["run.lock"]    # nothing of the second study
@@ -86,7 +93,7 @@ def test_a_killed_driver_leaves_no_solver(tmp_path, how):
     solver.write_text("#!/bin/sh\nexec sleep 300\n")
     solver.chmod(0o755)
     env = dict(os.environ, PYTHONPATH=PYTHON_DIR, ISOPACK_LMP=str(solver))
-    driver = subprocess.Popen([sys.executable, "-m", "isopack_analysis.study", "--series", "D", "--samples", "1",
+    driver = subprocess.Popen([sys.executable, "-m", "isopack_analysis", "study", "--series", "D", "--samples", "1",
                                "--n", "50", "--pmax", "1e5", "--out", str(tmp_path / "R")], env=env, cwd=ROOT,
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 30

@@ -7,7 +7,8 @@ import stat
 
 import pytest
 
-from isopack_analysis import launch, progress
+from isopack_analysis.campaign import launch
+from isopack_analysis.campaign import progress
 
 # What `srun --exclusive --ntasks 2 lmp` printed on stderr inside a Slurm 22.05 allocation (Debian 12,
 # Open MPI 4.1.4 without Slurm's PMI), shortened: the same banner once per rank, "[host:pid]" prefixes.

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""A run directory records what it is (analysis/isopack_analysis/runrecord.py, RUN/run.json) and refuses to be
+"""A run directory records what it is (analysis/isopack_analysis/campaign/runrecord.py, RUN/run.json) and refuses to be
 continued with anything else; the drivers check their arguments and deck variables before anything
 is written (doc/study.md, "Variables" and "Resuming"). No LAMMPS here: a refused command must not
 reach it."""
@@ -8,7 +8,14 @@ import os
 
 import pytest
 
-from isopack_analysis import demo, drivers, progress, runner, runrecord, study, summary, sweep
+from isopack_analysis.campaign import demo
+from isopack_analysis.campaign import drivers
+from isopack_analysis.campaign import progress
+from isopack_analysis.campaign import runner
+from isopack_analysis.campaign import runrecord
+from isopack_analysis.campaign import study
+from isopack_analysis.io import summary
+from isopack_analysis.campaign import sweep
 
 
 @pytest.fixture(autouse=True)
@@ -107,7 +114,7 @@ def test_changed_decks_or_sources_are_refused_unless_allowed(tmp_path, monkeypat
 
 
 def test_a_sweep_variant_directory_is_run_again_with_its_variables(tmp_path):
-    """isopack_analysis.sweep runs each variant in its own directory, always with the same Job.extra."""
+    """isopack-analysis sweep runs each variant in its own directory, always with the same Job.extra."""
     dense = tmp_path / "dense"
     variant = {"c_dilation": "0.002", "c_agitation": "0.1"}
     run_dir = str(tmp_path / sweep.variant_label(variant))

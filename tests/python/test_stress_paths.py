@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""Stress paths (isopack_analysis.stress_paths): paths.tsv read into curves, peak and critical states,
+"""Stress paths (isopack_analysis.measure.stress_paths): paths.tsv read into curves, peak and critical states,
 friction and dilatancy angles, K0 and Jaky, the report section, and the stress of a state recomputed
 from hand-built dumps. The paths.tsv files are written here from analytic curves."""
 import os
@@ -7,9 +7,11 @@ import os
 import numpy as np
 import pytest
 
-from isopack_analysis import AnalysisError, path_report
-from isopack_analysis import stress_paths as sp
-from isopack_analysis.cli import main as analysis_main
+from isopack_analysis import AnalysisError
+from isopack_analysis.report import path_report
+from isopack_analysis.measure import stress_paths as sp
+from isopack_analysis.report import path_tables
+from isopack_analysis.cli.report import main as analysis_main
 
 P = 1.0e5
 PHI0 = 0.63
@@ -184,14 +186,14 @@ def test_earth_pressure_ratio_and_jaky(run):
     angles = sp.series_friction_angles(sp.read_curves([run]))
     sin_phi = np.mean([np.degrees(np.arcsin(3 * m / (6 + m))) for m in (0.6, 0.7)])
     assert angles["A"]["critical"] == pytest.approx(sin_phi, abs=1e-4)
-    table = "\n".join(sp.oedometric_table(sp.read_curves([run])))
+    table = "\n".join(path_tables.oedometric_table(sp.read_curves([run])))
     assert f"{sp.jaky(angles['A']['critical']):.3f}" in table
     assert "| A | 1e+05 | 0.450 ± 0.000 | 0.620 ± 0.000 | 2 |" in table
     assert "| A | 1e+04 | 0.450 ± 0.000 | 0.620 ± 0.000 | 2 |" in table
 
 
 def test_report_section_flags_untested_rows(run):
-    text = "\n".join(sp.report_section(sp.read_curves([run])))
+    text = "\n".join(path_tables.report_section(sp.read_curves([run])))
     assert "### Triaxial compression" in text and "### Simple shear" in text and "### Oedometric" in text
     assert text.count("not tested for equilibrium (strain-controlled)") == 3    # A and B triaxial, A shear
     assert "| A | 0.001 | 2 | 0.800 ± 0.071 | 0.1000 ± 0.0000 |" in text
@@ -214,7 +216,7 @@ def test_torn_and_malformed_rows_are_named(tmp_path, edit, message):
 
 
 def test_a_run_without_paths_has_nothing_to_do(tmp_path):
-    assert sp.read_paths(str(tmp_path)) == [] and sp.report_section(sp.read_curves([str(tmp_path)])) == []
+    assert sp.read_paths(str(tmp_path)) == [] and path_tables.report_section(sp.read_curves([str(tmp_path)])) == []
 
 
 def test_directory_with_only_paths_gets_a_report(run, tmp_path, capsys):
@@ -222,7 +224,7 @@ def test_directory_with_only_paths_gets_a_report(run, tmp_path, capsys):
     assert analysis_main([run, "--out", str(out)]) == 0
     report = (out / "report.md").read_text()
     assert "## Stress paths" in report and "paths_triaxial.png" in report
-    for stem in sp.FIGURE_STEMS.values():
+    for stem in path_tables.FIGURE_STEMS.values():
         assert (out / "figures" / f"{stem}.png").stat().st_size > 0
     assert path_report.main([run, "--out", str(tmp_path / "cmd"), "--window", "0.5"]) == 0
     printed = capsys.readouterr().out

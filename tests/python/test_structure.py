@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from isopack_analysis.state import Grains, wrap
-from isopack_analysis.structure import gap_coordination, neighbour_pairs, pair_correlation, pair_gaps
+from isopack_analysis.io.state import Grains, wrap
+from isopack_analysis.measure.structure import gap_coordination, neighbour_pairs, pair_correlation, pair_gaps
 from conftest import fcc_positions
 
 SPACING = 1e-3

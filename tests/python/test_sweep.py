@@ -1,11 +1,11 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""isopack_analysis.sweep: variants parse and name their folders, and the table reads the committed sweeps."""
+"""isopack-analysis sweep: variants parse and name their folders, and the table reads the committed sweeps."""
 import argparse
 import os
 
 import pytest
 
-from isopack_analysis import sweep
+from isopack_analysis.campaign import sweep
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SWEEPS = os.path.join(ROOT, "validation", "sweeps")

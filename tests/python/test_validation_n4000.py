@@ -7,8 +7,9 @@ import os
 import numpy as np
 import pytest
 
-from isopack_analysis import cli, readers
-from isopack_analysis.dataset import jobs_table
+from isopack_analysis.cli import report as cli
+from isopack_analysis.io import readers
+from isopack_analysis.campaign.export import jobs_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DATASETS = [os.path.join(ROOT, "validation", name) for name in ("n4000", "n4000-dt15")]
@@ -42,7 +43,7 @@ def test_every_job_is_in_the_jobs_table_and_the_readme(dataset):
         readme = handle.read()
     missing = [job for job in jobs if f"| {job} |" not in readme]
     assert not missing, f"{dataset}/README.md does not list the jobs {missing}"
-    assert jobs_table(dataset) in readme, f"README's jobs table is stale: python3 -m isopack_analysis.dataset jobs {dataset}"
+    assert jobs_table(dataset) in readme, f"README's jobs table is stale: isopack-analysis dataset jobs {dataset}"
 
 
 @each_dataset

@@ -7,7 +7,7 @@ import os
 import numpy as np
 import pytest
 
-from isopack_analysis import stress_paths as sp
+from isopack_analysis.measure import stress_paths as sp
 
 ROOT = os.path.join(os.path.dirname(__file__), "..", "..", "validation", "paths-n4000")
 

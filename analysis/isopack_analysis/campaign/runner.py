@@ -5,8 +5,8 @@ A job is one sample of one series: the assembling deck (skipped by the deck itse
 assembled state is complete) and then the cycle deck (which continues after its last complete
 state). A state is complete when its `states/<stem>.row` file exists; that file is written last,
 after the restart, grain and contact files (lammps-inputs/record.lmp). summary.tsv is rebuilt from
-the row files (analysis/isopack_analysis/summary.py), so a run killed at any moment loses only the state in progress,
-and never holds a row twice (doc/study.md). One deck is launched by analysis/isopack_analysis/launch.py.
+the row files (analysis/isopack_analysis/io/summary.py), so a run killed at any moment loses only the state in progress,
+and never holds a row twice (doc/study.md). One deck is launched by analysis/isopack_analysis/campaign/launch.py.
 """
 import math
 import os

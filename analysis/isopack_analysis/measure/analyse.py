@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-only
 """From run directories to per-state results: every state's dumps are read once and measured. Where a
-state's dumps are not there but a reference dataset's states/<stem>.npz is (analysis/isopack_analysis/dataset.py), its
+state's dumps are not there but a reference dataset's states/<stem>.npz is (analysis/isopack_analysis/campaign/export.py), its
 results are read from that file instead (doc/analysis.md, "Reference datasets")."""
 import os
 import zipfile

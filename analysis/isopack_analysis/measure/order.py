@@ -7,7 +7,7 @@ Why: paper I finds that a frictionless random packing can only be densified beyo
 state by producing crystalline order; a densification under load (series A0) is either such ordering
 or a random rearrangement, and these numbers tell which (doc/validation.md, "A0").
 
-    python3 -m isopack_analysis.order RUN_DIR_OR_DATASET [STATE...]
+    isopack-analysis order RUN_DIR_OR_DATASET [STATE...]
 """
 
 import numpy as np

@@ -1,11 +1,11 @@
 # SPDX-License-Identifier: GPL-2.0-only
 """Small-strain probes of lammps-inputs/probe_moduli.lmp against the stiffness matrix (doc/moduli.md, "Probes").
 
-    /usr/bin/python3 -m isopack_analysis.probe OUT [--E 70e9] [--nu 0.3]
+    isopack-analysis probe OUT [--E 70e9] [--nu 0.3]
 
 OUT is the deck's `dir`: OUT/probe/probe.tsv (one relaxed configuration a row) and the dumps of the base
 state OUT/probe/base.grains, .contacts. For every probe the stress change (tension positive) is compared
-with C eps, C the relaxed stiffness of the base state's contact network (analysis/isopack_analysis/moduli.py), through
+with C eps, C the relaxed stiffness of the base state's contact network (analysis/isopack_analysis/measure/moduli.py), through
 the modulus the probe measures: B = d(sigma_mean)/(3 e) for the volumetric strain (e, e, e), and
 (d sigma_aa - d sigma_bb)/(4 e) for the deviatoric (e, -e) on the axes a, b, the isotropic value of
 which is G.
