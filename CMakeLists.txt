@@ -4,7 +4,7 @@
 #   cmake -S . -B build -DLAMMPS_SOURCE_DIR=<lammps>/ -DLAMMPS_BINARY_DIR=<folder of lmp, liblammps.so>
 #
 # The plugin is not linked to liblammps: its symbols resolve against the host at dlopen. It must be
-# compiled against the source tree of exactly the host's version (lammps-notes.md), which the
+# compiled against the source tree of exactly the host's version (doc/lammps-facts.md), which the
 # plugin checks again when it is loaded.
 cmake_minimum_required(VERSION 3.16)
 project(isopack VERSION 0.1 LANGUAGES CXX)

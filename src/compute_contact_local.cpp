@@ -7,6 +7,8 @@
 
 #include "compute_contact_local.h"
 
+#include "contact_outputs.h"
+
 #include "atom.h"
 #include "error.h"
 #include "force.h"
@@ -17,6 +19,7 @@
 #include <cmath>
 
 using namespace LAMMPS_NS;
+namespace column = isopack::contact_output;    // the columns by name (contact_outputs.h)
 
 ComputeContactLocal::ComputeContactLocal(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), pair(nullptr), nmax(0), rows(nullptr)
@@ -26,7 +29,7 @@ ComputeContactLocal::ComputeContactLocal(LAMMPS *lmp, int narg, char **arg) :
   // the pair style records contacts only at the steps this compute is due (addstep/matchstep)
   timeflag = 1;
   size_local_rows = 0;
-  size_local_cols = NCOLUMNS;
+  size_local_cols = column::COUNT;
 }
 
 ComputeContactLocal::~ComputeContactLocal()
@@ -46,7 +49,7 @@ void ComputeContactLocal::grow(int nrows)
   if (nrows <= nmax) return;
   nmax = nrows + nrows / 2 + 16;
   memory->destroy(rows);
-  memory->create(rows, nmax, NCOLUMNS, "contact/local:rows");
+  memory->create(rows, nmax, column::COUNT, "contact/local:rows");
   array_local = rows;
 }
 
@@ -63,24 +66,24 @@ void ComputeContactLocal::compute_local()
     double *row = rows[count++];
     const double t = std::sqrt(r.tangential[0] * r.tangential[0] + r.tangential[1] * r.tangential[1] +
                                r.tangential[2] * r.tangential[2]);
-    row[ID1] = static_cast<double>(r.tag_i);
-    row[ID2] = static_cast<double>(r.tag_j);
-    row[NORMAL] = r.normal_force;
-    row[VISCOUS] = r.viscous_force;
-    row[TX] = r.tangential[0];
-    row[TY] = r.tangential[1];
-    row[TZ] = r.tangential[2];
-    row[RATIO] = r.normal_force > 0.0 ? t / r.normal_force : 0.0;
-    row[OVERLAP] = r.overlap;
-    row[NX] = r.normal[0];
-    row[NY] = r.normal[1];
-    row[NZ] = r.normal[2];
-    row[SLIDING] = r.sliding ? 1.0 : 0.0;
+    row[column::ID1] = static_cast<double>(r.tag_i);
+    row[column::ID2] = static_cast<double>(r.tag_j);
+    row[column::N] = r.normal_force;
+    row[column::NV] = r.viscous_force;
+    row[column::TX] = r.tangential[0];
+    row[column::TY] = r.tangential[1];
+    row[column::TZ] = r.tangential[2];
+    row[column::RATIO] = r.normal_force > 0.0 ? t / r.normal_force : 0.0;
+    row[column::H] = r.overlap;
+    row[column::NX] = r.normal[0];
+    row[column::NY] = r.normal[1];
+    row[column::NZ] = r.normal[2];
+    row[column::SLIDING] = r.sliding ? 1.0 : 0.0;
   }
   size_local_rows = count;
 }
 
 double ComputeContactLocal::memory_usage()
 {
-  return static_cast<double>(nmax) * NCOLUMNS * sizeof(double);
+  return static_cast<double>(nmax) * column::COUNT * sizeof(double);
 }

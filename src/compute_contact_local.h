@@ -21,9 +21,6 @@ class PairGranHertzMindlin;
 
 class ComputeContactLocal : public Compute {
  public:
-  // columns, in doc/data-formats.md order
-  enum Column { ID1, ID2, NORMAL, VISCOUS, TX, TY, TZ, RATIO, OVERLAP, NX, NY, NZ, SLIDING, NCOLUMNS };
-
   ComputeContactLocal(class LAMMPS *, int, char **);
   ~ComputeContactLocal() override;
   void init() override;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-2.0-only
 // Pure check that a LAMMPS host matches what the plugin was compiled against.
 // LAMMPS itself only logs a version mismatch, and a size mismatch silently breaks memory layouts
-// (lammps-notes.md), so the plugin refuses to register its styles instead.
+// (doc/lammps-facts.md), so the plugin refuses to register its styles instead.
 #ifndef ISOPACK_HOST_CHECK_H
 #define ISOPACK_HOST_CHECK_H
 

@@ -4,6 +4,7 @@
 #ifndef ISOPACK_TEST_CONTACT_ROWS_H
 #define ISOPACK_TEST_CONTACT_ROWS_H
 
+#include "contact_outputs.h"
 #include "lammps_session.h"
 
 #include <array>
@@ -12,8 +13,11 @@
 
 namespace isopack_test {
 
-// the columns of compute contact/local, 0-based
-enum ContactColumn { ID1, ID2, N, NV, TX, TY, TZ, RATIO, H, NX, NY, NZ, SLIDING, COLUMNS };
+// the columns of compute contact/local, 0-based: the compute's own names (contact_outputs.h)
+namespace column = isopack::contact_output;
+using column::ID1, column::ID2, column::N, column::NV, column::TX, column::TY, column::TZ, column::RATIO, column::H,
+    column::NX, column::NY, column::NZ, column::SLIDING;
+constexpr int COLUMNS = column::COUNT;
 using ContactRow = std::array<double, COLUMNS>;
 
 // compute_local() of the compute `id` (a contact/local), gathered over the ranks.

@@ -3,6 +3,7 @@
 // doc/data-formats.md, values checked against contacts whose forces are known exactly.
 #include "contact_rows.h"
 #include "lammps_session.h"
+#include "outputs_file.h"
 
 #include "comm.h"
 #include "compute.h"
@@ -175,4 +176,11 @@ TEST(ComputeContactLocal, Errors)
     message = e.what();
   }
   EXPECT_NE(message.find("last recorded at step 0, not at the current step 3"), std::string::npos) << message;
+}
+
+// The decks name the columns with the variables of lammps-inputs/contact_outputs.lmp (record_files.lmp's
+// contact dumps): the same names and indices as contact_outputs.h, or the expected file is printed.
+TEST(ComputeContactLocal, OutputNamesFileIsTheComputes)
+{
+  expect_outputs_file("lammps-inputs/contact_outputs.lmp", "contact_", output_names(column::NAMES));
 }

@@ -3,6 +3,8 @@
 // contacts with known forces, the identities of paper II on a disordered packing, 1 rank = 2 ranks
 // and newton on = off.
 #include "lammps_session.h"
+#include "outputs_file.h"
+#include "packing_outputs.h"
 
 #include "comm.h"
 #include "compute.h"
@@ -31,11 +33,20 @@ const double E_STAR = REDUCED_MODULUS / 2.0;
 const double G_STAR = 1.0 / (4.0 * (2.0 - POISSON) * (1.0 + POISSON) / YOUNGS);
 const double ALPHA_T = (2.0 - 2.0 * POISSON) / (2.0 - POISSON);
 
-// vector indices (1-based, doc/compute_packing.md)
-enum {
-  PHI = 1, Z, ZSTAR, X0, NC, MEAN_N, Z2, Z53, Z53T, M1, M2, SLIDING, W, WTILDE, P_EQ7, P_MEASURED,
-  THRESHOLD, KAPPA, GRAINS, RATTLERS, H32, W_EQ12, NVALUES = W_EQ12
-};
+// vector indices (1-based, c_ID[i]) of compute packing's own entries (packing_metrics.h, packing_outputs.h)
+using isopack::PackingMetrics;
+using isopack::packing_output::at;
+constexpr int PHI = at(PackingMetrics::solid_fraction), Z = at(PackingMetrics::coordination),
+              ZSTAR = at(PackingMetrics::backbone_coordination), X0 = at(PackingMetrics::rattler_fraction),
+              NC = at(PackingMetrics::carrying_contacts), MEAN_N = at(PackingMetrics::mean_normal_force),
+              Z2 = at(PackingMetrics::z2), Z53 = at(PackingMetrics::z53), Z53T = at(PackingMetrics::z53_tilde),
+              M1 = at(PackingMetrics::m1), M2 = at(PackingMetrics::m2), SLIDING = at(PackingMetrics::sliding_fraction),
+              W = at(PackingMetrics::energy_per_grain), WTILDE = at(PackingMetrics::reduced_energy),
+              P_EQ7 = at(PackingMetrics::pressure_eq7), P_MEASURED = at(PackingMetrics::pressure),
+              THRESHOLD = at(PackingMetrics::threshold), KAPPA = at(PackingMetrics::kappa),
+              GRAINS = at(PackingMetrics::grains), RATTLERS = at(PackingMetrics::rattlers),
+              H32 = at(PackingMetrics::overlap_32), W_EQ12 = at(PackingMetrics::eq12_energy),
+              NVALUES = PackingMetrics::size;
 
 // Hertz force of two equal beads of diameter a: N = (4/3) E* sqrt(a/4) h^3/2 (eq. 1)
 double hertz(double overlap)
@@ -407,6 +418,20 @@ TEST(ComputePacking, RecordingOnlyAtScheduledStepsChangesNothingWithTwoMaterials
   const std::string two = "pair_style gran/hertz/mindlin\npair_coeff 1 1 " + num(YOUNGS) + " " + num(POISSON) +
       " " + num(FRICTION) + " 0.5\npair_coeff 2 2 " + num(0.5 * YOUNGS) + " 0.25 0.5 0.3\n";
   expect_recording_changes_nothing(two, " extra/atom/types 1\nset atom 1*40 type 2");
+}
+
+// The decks name the vector with the variables of lammps-inputs/packing_outputs.lmp: the same names
+// and indices as packing_outputs.h, or the expected file is printed (paste it over the old one).
+TEST(ComputePacking, OutputNamesFileIsTheComputes)
+{
+  isopack_test::expect_outputs_file("lammps-inputs/packing_outputs.lmp", "packing_",
+                                    isopack_test::output_names(isopack::packing_output::NAMES));
+  LammpsSession s;
+  build_fcc(s, 1e-3 * DIAMETER);
+  s.commands("compute p all packing\ninclude " + isopack_test::source_path("lammps-inputs/packing_outputs.lmp") +
+             "\nvariable zstar_named equal c_p[${packing_zstar}]\n");
+  run0_with(s);
+  EXPECT_NEAR(s.equal("v_zstar_named"), 12.0, 1e-12);
 }
 
 TEST(ComputePacking, ErrorsNameTheProblem)

@@ -353,7 +353,7 @@ TEST_F(PairGranHertzMindlin, RestartContinuesWithHistoryAndCutoff)
   {
     LammpsSession session;
     session.commands(packing_setup(data) + pair_commands(0.3, 0.5) + "fix integrate all nve/sphere\nrun 100\n");
-    // the safe form (lammps-notes.md: write_restart right after run wipes tangential history)
+    // the safe form (doc/lammps-facts.md: write_restart right after run wipes tangential history)
     session.commands("run 0 post no\nwrite_restart " + restart + " noinit\nrun 100\n");
     continued = session.gather_vec3("f");
     cutoff_before = session.lmp->neighbor->cutneighmax;
@@ -446,7 +446,7 @@ TEST_F(PairGranHertzMindlin, ReissuedPairStyleStartsFromTheDefaults)
 }
 
 // Issue 16, item 5: "run 500 then a plain write_restart f, read it and continue" was reported to lose
-// most tangential history (the LAMMPS trap of lammps-notes.md, upstream #3022). Not reproduced with
+// most tangential history (the LAMMPS trap of doc/lammps-facts.md, upstream #3022). Not reproduced with
 // this LAMMPS and plugin, at 1 and 2 ranks, in any of the forms a user writes (doc/pair_gran_hertz_mindlin.md,
 // "Restart"): each is checked here against the uninterrupted run, in memory and from the file, read
 // as it is, with pair_style and pair_coeff given again, and after `clear` in the same instance.

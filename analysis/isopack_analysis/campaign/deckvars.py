@@ -2,7 +2,7 @@
 """The variables of the decks (lammps-inputs/variables.tsv) and their checks, for the drivers' --var.
 
 The same table, forms and messages as the command check_variables that the decks run first
-(src/deck_variables.h; tests/python/test_deckvars.py holds both to the same words): an unknown name
+(src/deck_variables.h; tests/python/test_decks.py holds both to the same words): an unknown name
 or a value not of its form is refused before anything is written (doc/study.md, "Variables").
 """
 import math
