@@ -4,6 +4,7 @@
 // 1 rank = 2 ranks; crystals squeezed by change_box give the analytic fabric; the names file of the
 // vector; errors that name the problem.
 #include "contact_rows.h"
+#include "glass.h"
 #include "lammps_session.h"
 #include "outputs_file.h"
 #include "packing_data.h"
@@ -24,13 +25,7 @@ using namespace isopack::fabric_output;
 
 namespace {
 
-constexpr double YOUNGS = 70e9, POISSON = 0.3, FRICTION = 0.3, DIAMETER = 1e-3, DENSITY = 2500.0;
-
-std::string material()
-{
-  return "pair_style gran/hertz/mindlin\npair_coeff * * " + num(YOUNGS) + " " + num(POISSON) + " " + num(FRICTION) +
-      " 0.5\n";
-}
+using namespace glass;
 
 // the 1-based vector of compute `id`, entry 0 unused
 std::vector<double> fabric_vector(LammpsSession &s, const std::string &id = "f")

@@ -2,6 +2,7 @@
 // compute contact/local: one row per contact, each contact once over all ranks, columns as in
 // doc/data-formats.md, values checked against contacts whose forces are known exactly.
 #include "contact_rows.h"
+#include "glass.h"
 #include "lammps_session.h"
 #include "outputs_file.h"
 
@@ -24,20 +25,7 @@ using namespace isopack_test;    // contact_rows and its columns
 
 namespace {
 
-constexpr double YOUNGS = 70e9, POISSON = 0.3, FRICTION = 0.3, DIAMETER = 1e-3, DENSITY = 2500.0;
-const double E_STAR = YOUNGS / (1.0 - POISSON * POISSON) / 2.0;
-const double G_STAR = 1.0 / (4.0 * (2.0 - POISSON) * (1.0 + POISSON) / YOUNGS);
-
-std::string setup(const std::string &newton)
-{
-  return "units si\natom_style sphere\nboundary p p p\ncomm_modify vel yes\nnewton " + newton + "\n";
-}
-
-std::string material()
-{
-  return "pair_style gran/hertz/mindlin\npair_coeff * * " + num(YOUNGS) + " " + num(POISSON) + " " + num(FRICTION) +
-      " 0.5\n";
-}
+using namespace glass;
 
 // Three isolated pairs along x (one across the periodic boundary); the first bead of pair k moves
 // along y at speed[k] and nothing integrates, so after `run 1` T = -K_T v_t dt, capped at mu N.

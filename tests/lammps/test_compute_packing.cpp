@@ -2,6 +2,7 @@
 // compute packing inside LAMMPS: an FCC crystal under pressure, the same with a rattler, hand-built
 // contacts with known forces, the identities of paper II on a disordered packing, 1 rank = 2 ranks
 // and newton on = off.
+#include "glass.h"
 #include "lammps_session.h"
 #include "outputs_file.h"
 #include "packing_outputs.h"
@@ -26,12 +27,8 @@ using isopack_test::num;
 
 namespace {
 
-// glass (doc/model.md section 1)
-constexpr double YOUNGS = 70e9, POISSON = 0.3, FRICTION = 0.3, DIAMETER = 1e-3, DENSITY = 2500.0;
-const double REDUCED_MODULUS = YOUNGS / (1.0 - POISSON * POISSON);
-const double E_STAR = REDUCED_MODULUS / 2.0;
-const double G_STAR = 1.0 / (4.0 * (2.0 - POISSON) * (1.0 + POISSON) / YOUNGS);
-const double ALPHA_T = (2.0 - 2.0 * POISSON) / (2.0 - POISSON);
+using namespace isopack_test::glass;
+const double REDUCED_MODULUS = PLANE_MODULUS;
 
 // vector indices (1-based, c_ID[i]) of compute packing's own entries (packing_metrics.h, packing_outputs.h)
 using isopack::PackingMetrics;
@@ -52,17 +49,6 @@ constexpr int PHI = at(PackingMetrics::solid_fraction), Z = at(PackingMetrics::c
 double hertz(double overlap)
 {
   return (4.0 / 3.0) * E_STAR * std::sqrt(DIAMETER / 4.0) * std::pow(overlap, 1.5);
-}
-
-std::string setup(const std::string &newton = "on")
-{
-  return "units si\natom_style sphere\nboundary p p p\ncomm_modify vel yes\nnewton " + newton + "\n";
-}
-
-std::string material()
-{
-  return "pair_style gran/hertz/mindlin\npair_coeff * * " + num(YOUNGS) + " " +
-      num(POISSON) + " " + num(FRICTION) + " 0.5\n";
 }
 
 // FCC 3x3x3 cells with nearest neighbours overlapping by `overlap`; type 2 exists for a rattler.

@@ -3,6 +3,7 @@
 // free grains exactly as exp(-c t / t_c); no scheme changes the forces the equilibrium test reads
 // (they are the contact forces of the positions); every scheme leaves a static equilibrium as it is;
 // FIRE's own time step is restored after the run; 1 rank = 2 ranks; bad arguments are clear errors.
+#include "glass.h"
 #include "lammps_session.h"
 #include "packing_data.h"
 
@@ -19,9 +20,7 @@ using isopack_test::num;
 
 namespace {
 
-constexpr double YOUNGS = 70e9, POISSON = 0.3, DIAMETER = 1e-3, DENSITY = 2500.0;
-const double PLANE_MODULUS = YOUNGS / (1.0 - POISSON * POISSON);
-const double MASS = DENSITY * M_PI * DIAMETER * DIAMETER * DIAMETER / 6.0;
+using namespace isopack_test::glass;
 
 // contact duration ~ 1.2 kappa^-1/2 tau (doc/model.md section 4)
 double contact_time(double pressure)
