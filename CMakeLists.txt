@@ -19,7 +19,13 @@ endif()
 set(LAMMPS_SOURCE_DIR "" CACHE PATH "LAMMPS source tree (the folder holding src/ and cmake/)")
 set(LAMMPS_BINARY_DIR "" CACHE PATH "Folder holding the host's lmp and liblammps.so")
 set(LAMMPS_SIZES "smallbig" CACHE STRING "LAMMPS integer sizes of the host: smallbig, bigbig, smallsmall")
-option(ISOPACK_TESTS "Build the GoogleTest suites" ON)
+# the test suites need GoogleTest (Debian's libgtest-dev): on by default when it is found, off otherwise, so
+# that the plain recipe of doc/install.md builds the plugin on a machine without it
+find_package(GTest QUIET)
+option(ISOPACK_TESTS "Build the GoogleTest suites (default: on when GoogleTest is found)" ${GTest_FOUND})
+if(NOT ISOPACK_TESTS AND NOT GTest_FOUND)
+  message(STATUS "IsoPack: GoogleTest not found, the test suites are not built (-DISOPACK_TESTS=ON needs it)")
+endif()
 
 if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/src/version.h")
   message(FATAL_ERROR "LAMMPS_SOURCE_DIR='${LAMMPS_SOURCE_DIR}' is not a LAMMPS source tree (no src/version.h)")
@@ -105,7 +111,9 @@ if(NOT ISOPACK_TESTS)
 endif()
 
 enable_testing()
-find_package(GTest REQUIRED)
+if(NOT GTest_FOUND)
+  message(FATAL_ERROR "ISOPACK_TESTS=ON needs GoogleTest (Debian: apt-get install libgtest-dev), or -DISOPACK_TESTS=OFF")
+endif()
 
 # ------------------------------------------------ unit tests: no LAMMPS at all
 add_executable(isopack_unit_tests

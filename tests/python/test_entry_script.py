@@ -5,6 +5,8 @@ import re
 import subprocess
 from pathlib import Path
 
+import pytest
+
 
 ROOT = Path(__file__).resolve().parents[2]
 ISOPACK = str(ROOT / "isopack")
@@ -146,3 +148,28 @@ def test_the_readme_gives_the_two_commands_on_its_first_screen():
     commands = [line.split("#")[0].strip() for line in lines[start:lines.index("```", start)]]
     assert commands == ["./isopack demo", "./isopack test"]
     assert "./isopack test" in (ROOT / ".ci" / "run").read_text()
+
+
+def test_without_dpkg_the_debian_package_check_is_skipped():
+    """A machine without dpkg (a user's own LAMMPS on another system) builds without the check, and is told."""
+    script = f'source "{ROOT}/tools/setup.sh" && PATH=/nonexistent ensure_system_packages && echo checked'
+    result = subprocess.run(["bash", "-c", script], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0 and result.stdout == "checked\n", result.stderr
+    assert "no dpkg on this machine: the Debian package check is skipped" in result.stderr
+
+
+def test_the_plain_cmake_recipe_leaves_the_tests_out_without_googletest(tmp_path):
+    """doc/install.md's `cmake -S . -B build -DLAMMPS_SOURCE_DIR=... -DLAMMPS_BINARY_DIR=...`: ISOPACK_TESTS is on
+    when GoogleTest is found (this machine) and off when it is not (CMake told not to find it)."""
+    plugin = os.environ.get("ISOPACK_PLUGIN")
+    if not plugin:
+        pytest.skip("ISOPACK_PLUGIN is not set: run through ./isopack test")
+    cache = (Path(plugin).parents[1] / "CMakeCache.txt").read_text()
+    lammps = {key: re.search(rf"^{key}:PATH=(.*)$", cache, re.M).group(1) for key in ("LAMMPS_SOURCE_DIR", "LAMMPS_BINARY_DIR")}
+    for extra, expected in (([], "ON"), (["-DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON"], "OFF")):
+        build = tmp_path / expected
+        result = subprocess.run(["cmake", "-S", str(ROOT), "-B", str(build)] + [f"-D{k}={v}" for k, v in lammps.items()]
+                                + extra, capture_output=True, text=True, timeout=300)
+        assert result.returncode == 0, result.stdout + result.stderr
+        assert f"ISOPACK_TESTS:BOOL={expected}" in (build / "CMakeCache.txt").read_text()
+    assert "GoogleTest not found, the test suites are not built" in result.stdout
