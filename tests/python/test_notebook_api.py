@@ -8,6 +8,7 @@ import shutil
 
 import numpy as np
 import pandas as pd
+import pytest
 from matplotlib.figure import Figure
 
 from isopack_analysis.cli.report import main as report_main
@@ -59,3 +60,13 @@ def test_the_report_leaves_the_run_as_it_was(fixture_run, tmp_path):
     before = digests(run)
     assert report_main([run, "--only", "fig01_phi"]) == 0
     assert digests(run) == before and os.path.isfile(os.path.join(run, "analysis", "report.md"))
+
+
+def test_figures_in_a_journals_column_width(fixture_run, tmp_path, capsys):
+    """--width column: 3.375 in (8.6 cm), PNG at 100 dpi; a width that is no width is refused by name."""
+    import matplotlib.image
+    assert report_main([fixture_run, "--out", str(tmp_path), "--only", "fig02_zstar_x0", "--width", "column"]) == 0
+    assert matplotlib.image.imread(str(tmp_path / "figures" / "fig02_zstar_x0.png")).shape[1] == 337
+    with pytest.raises(SystemExit):
+        report_main([fixture_run, "--out", str(tmp_path), "--width", "narrow"])
+    assert "--width expects column, page, drawn or a width in inches" in capsys.readouterr().err

@@ -14,6 +14,8 @@ STYLE = {"A": ("tab:red", "x"), "B": ("tab:blue", "*"), "C": ("black", "s"), "D"
          "A0": ("tab:red", "o")}
 OTHER_COLOURS = ["tab:purple", "tab:orange", "tab:brown", "tab:cyan", "tab:olive", "tab:pink"]
 FORMATS = ("png", "pdf")
+# figure widths in inches by name: a journal's column and page (APS: 8.6 cm and 17.8 cm), or as drawn
+WIDTHS = {"column": 3.375, "page": 7.0, "drawn": None}
 
 
 def style(analysis, series):
@@ -58,8 +60,24 @@ def paper_markers(ax, analysis, name, scale=1.0):
         labelled = True
 
 
-def save(fig, out_dir, stem):
-    """Writes `fig` as out_dir/stem.png and .pdf with fixed margins, closes it; returns the paths."""
+def figure_width(text):
+    """A --width argument: a name of WIDTHS or a width in inches; None keeps each figure as drawn."""
+    if text in WIDTHS:
+        return WIDTHS[text]
+    try:
+        width = float(text)
+    except ValueError:
+        width = -1.0
+    if not 1.0 <= width <= 20.0:
+        raise ValueError(f"--width expects {', '.join(WIDTHS)} or a width in inches from 1 to 20, got '{text}'")
+    return width
+
+
+def save(fig, out_dir, stem, width=None):
+    """Writes `fig` as out_dir/stem.png and .pdf with fixed margins, `width` inches wide (its height and
+    its text as drawn, so that the labels stay legible in a journal's column), closes it; returns the paths."""
+    if width:
+        fig.set_size_inches(width, fig.get_size_inches()[1])
     # fixed margins: tight or constrained layout redo every log-axis tick several times (slow)
     width, height = fig.get_size_inches()
     fig.subplots_adjust(left=0.9 / width, right=1.0 - 0.25 / width, top=1.0 - 0.95 / height,

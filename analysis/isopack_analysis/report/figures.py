@@ -242,9 +242,10 @@ FIGURES = {f.__name__: f for f in (fig01_phi, fig02_zstar_x0, fig03_cycles_A, fi
                                    fig15_voigt_ratios, fig16_shear_indeterminacy)}
 
 
-def save_figures(analysis, out_dir, names=None):
-    """Makes the figures `names` (all of FIGURES by default) and writes each into out_dir: {name: paths}."""
-    return {name: save(FIGURES[name](analysis), out_dir, name) for name in (names or FIGURES)}
+def save_figures(analysis, out_dir, names=None, width=None):
+    """Makes the figures `names` (all of FIGURES by default) and writes each into out_dir, `width` inches wide
+    if given (figure_style.WIDTHS): {name: paths}."""
+    return {name: save(FIGURES[name](analysis), out_dir, name, width) for name in (names or FIGURES)}
 
 
 CAPTIONS = {
