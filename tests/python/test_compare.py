@@ -53,6 +53,23 @@ def test_a_shift_of_many_standard_errors_is_found_and_noise_is_not(tmp_path):
         assert compare.verdict(row[3], row[4], float("nan"))[0], state
 
 
+def test_the_paired_test_finds_a_shift_the_sample_noise_hides(tmp_path):
+    """Every sample shifted by 1e-4 (a third of the SE of a mean): within the combined standard errors of two
+    means, far beyond the standard error of the paired differences; Student's chance for 5 samples."""
+    jitter = np.array([1.0, -2.0, 0.5, 1.5, -1.0]) * 1e-6
+    reference = compare.values_by_state(write_run(tmp_path / "ref", phi_reference))
+    shifted = compare.values_by_state(write_run(tmp_path / "shift", lambda k, s: phi_reference(k, s) + 1e-4 + jitter[s - 1]))
+    unpaired = rows_by_state(compare.compare(reference, shifted), "phi")["01-up"]
+    paired = rows_by_state(compare.compare(reference, shifted, paired=True), "phi")["01-up"]
+    assert compare.verdict(*unpaired[3:5], float("nan"))[0]
+    assert paired[3] == pytest.approx(1e-4) and paired[4] == pytest.approx(np.std(jitter, ddof=1) / np.sqrt(5))
+    assert not compare.verdict(*paired[3:5], float("nan"))[0]
+    assert compare.chance(5, paired=True) == pytest.approx(0.1161, abs=1e-4) and compare.chance(5) == compare.CHANCE
+    line = [l for l in compare.summary_lines("shift", compare.compare(reference, shifted, paired=True), 1.0, True)
+            if l.startswith("| A | phi |")][0]
+    assert line.split("|")[4] == f" 3 ({3 * compare.chance(5, True):.1f}) "
+
+
 def test_the_scale_runs_bound_the_acceptable_difference(tmp_path):
     reference = compare.values_by_state(write_run(tmp_path / "ref", phi_reference))
     scale = compare.values_by_state(write_run(tmp_path / "zeta", lambda k, s: phi_reference(k, s) + 2e-4))

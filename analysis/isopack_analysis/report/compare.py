@@ -12,8 +12,14 @@ over the cycle (the last state of the cycle minus the assembled one, per sample)
 `noise` when within 2 combined standard errors. The `--scale` runs are REF's own dynamics changed in
 a way the paper holds immaterial (ζ 0.7 → 0.3, halved caps): a RUN's difference is `within scale`
 when no larger than the largest |difference| of a scale run at that state. A scheme passes when its
-differences are both (issue 13). With many states some 5 % exceed 2 standard errors by chance; the
-summary prints that expectation next to the count.
+differences are both (issue 13). With many states some exceed 2 standard errors by chance: for a normal
+variable 4.55 % of them, the summary's expectation next to the count.
+
+With --paired the samples of the same number are pairs (the same seeds, so the same initial gas): the
+difference is the mean over the samples of RUN - REF, its standard error sd(RUN - REF)/sqrt(n), which
+the correlation of the pairs makes far smaller than the combined one. The threshold stays 2 standard
+errors, and the chance of passing it without a real difference is then Student's, P(|t| > 2) with n - 1
+degrees of freedom (18 % for 3 samples, 12 % for 5), which the summary's expectation uses.
 
 With --contacts, one state of one sample contact by contact (a step without rearrangement, where the
 same contacts carry the force): the force-carrying contacts (N above tol_force P a², P the state's
@@ -26,6 +32,7 @@ import os
 import sys
 
 import numpy as np
+from scipy import stats
 
 from ..measure.cycles import sample_average
 from .landmarks import complete_cycles
@@ -70,17 +77,26 @@ def mean_and_error(values):
     return mean, (spread / np.sqrt(count) if count > 1 else float("nan")), count
 
 
-def difference(reference, other):
-    """(difference of the means, combined standard error, samples) over the samples both hold."""
+def difference(reference, other, paired=False):
+    """(difference of the means, its standard error, samples) over the samples both hold: the combined
+    standard error of two means, or with `paired` the standard error of the mean of the differences."""
     samples = sorted(set(reference) & set(other))
     if len(samples) < 2:
         return None
+    if paired:
+        return mean_and_error([other[s] - reference[s] for s in samples])
     ref_mean, ref_error, n = mean_and_error([reference[s] for s in samples])
     run_mean, run_error, _ = mean_and_error([other[s] for s in samples])
     return run_mean - ref_mean, math.hypot(ref_error, run_error), n
 
 
-def compare(reference, run, scales=()):
+def chance(samples, paired=False):
+    """The probability that a difference passes 2 standard errors without a real one: a normal variable's,
+    or Student's with samples - 1 degrees of freedom for the paired test."""
+    return float(2.0 * stats.t.sf(2.0, samples - 1)) if paired and samples > 1 else CHANCE
+
+
+def compare(reference, run, scales=(), paired=False):
     """Rows (series, state, quantity, diff, error, n, scale) for every state and quantity both hold;
     scale is the largest |difference| of the scale runs there (nan without scale runs)."""
     rows = []
@@ -88,10 +104,10 @@ def compare(reference, run, scales=()):
         for quantity in QUANTITIES + ("dphi",):
             if quantity not in reference[key] or quantity not in run[key]:
                 continue
-            result = difference(reference[key][quantity], run[key][quantity])
+            result = difference(reference[key][quantity], run[key][quantity], paired)
             if result is None:
                 continue
-            scale_diffs = [difference(reference[key][quantity], s[key][quantity])
+            scale_diffs = [difference(reference[key][quantity], s[key][quantity], paired)
                            for s in scales if key in s and quantity in s[key]]
             scale = max((abs(d[0]) for d in scale_diffs if d), default=float("nan"))
             rows.append((*key, quantity, *result, scale))
@@ -116,24 +132,25 @@ def verdict(diff, error, scale):
     return noise, within
 
 
-def summary_lines(name, rows, ratio):
+def summary_lines(name, rows, ratio, paired=False):
     lines = [f"{name}: steps {ratio:.3f} of the reference's"]
     lines.append("| series | quantity | states | beyond 2 SE (chance ≈) | largest |diff|/SE | beyond scale | largest |diff| (scale there) |")
     lines.append("|---|---|---|---|---|---|---|")
     groups = {}
     for series, state, quantity, diff, error, n, scale in rows:
-        groups.setdefault((series, quantity), []).append((state, diff, error, scale))
+        groups.setdefault((series, quantity), []).append((state, diff, error, scale, chance(n, paired)))
     order = {q: k for k, q in enumerate(QUANTITIES + ("dphi",))}
     for (series, quantity), entries in sorted(groups.items(), key=lambda g: (g[0][0], order[g[0][1]])):
-        noisy = [verdict(d, e, s) for _, d, e, s in entries]
+        noisy = [verdict(d, e, s) for _, d, e, s, _ in entries]
         beyond_noise = sum(1 for noise, _ in noisy if not noise)
         beyond_scale = [within for _, within in noisy if within is not None]
-        ratios = [abs(d) / e for _, d, e, _ in entries if np.isfinite(e) and e > 0]
+        ratios = [abs(d) / e for _, d, e, _, _ in entries if np.isfinite(e) and e > 0]
+        expected = sum(entry[4] for entry in entries)
         worst = max(entries, key=lambda e: abs(e[1]))
         digits = DIGITS[quantity]
         scale_text = (f"{sum(1 for w in beyond_scale if not w)}" if beyond_scale else "-")
         worst_scale = f" ({worst[3]:.{digits}f})" if np.isfinite(worst[3]) else ""
-        lines.append(f"| {series} | {quantity} | {len(entries)} | {beyond_noise} ({CHANCE * len(entries):.1f}) | "
+        lines.append(f"| {series} | {quantity} | {len(entries)} | {beyond_noise} ({expected:.1f}) | "
                      f"{max(ratios, default=float('nan')):.1f} | {scale_text} | "
                      f"{worst[1]:+.{digits}f} at {worst[0]}{worst_scale} |")
     return lines
@@ -201,6 +218,8 @@ def parse(argv):
     parser.add_argument("--series", nargs="*", help="only these series")
     parser.add_argument("--states", action="store_true", help="also every state's row")
     parser.add_argument("--contacts", metavar="STATE", help="compare this state contact by contact instead")
+    parser.add_argument("--paired", action="store_true", help="samples of the same number are pairs: the "
+                        "standard error of the mean difference, Student's chance of passing 2 of them")
     return parser.parse_args(argv)
 
 
@@ -216,11 +235,12 @@ def main(argv=None):
     reference = values_by_state(args.reference, args.series)
     scales = [values_by_state(path, args.series) for path in args.scale]
     for path, scale in zip(args.scale, scales):
-        print("\n".join(summary_lines(f"scale {path}", compare(reference, scale), steps_ratio(reference, scale))) + "\n")
+        print("\n".join(summary_lines(f"scale {path}", compare(reference, scale, paired=args.paired),
+                                     steps_ratio(reference, scale), args.paired)) + "\n")
     for path in args.runs:
         run = values_by_state(path, args.series)
-        rows = compare(reference, run, scales)
-        print("\n".join(summary_lines(path, rows, steps_ratio(reference, run))) + "\n")
+        rows = compare(reference, run, scales, args.paired)
+        print("\n".join(summary_lines(path, rows, steps_ratio(reference, run), args.paired)) + "\n")
         if args.states:
             print("\n".join(state_lines(rows)) + "\n")
     return 0
