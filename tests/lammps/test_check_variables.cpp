@@ -35,7 +35,7 @@ TEST(CheckVariables, UnknownNamesAndBadValuesStop)
             std::string::npos);
   EXPECT_NE(check("variable E index 1e400\n").find("E must be a number > 0 (got '1e400': out of the range of a double)"),
             std::string::npos);
-  EXPECT_NE(check("variable n index 1e3\n").find("n must be an integer >= 2 (got '1e3')"), std::string::npos);
+  EXPECT_NE(check("variable n index 1e3\n").find("n must be an integer >= 10 (got '1e3')"), std::string::npos);
   EXPECT_NE(check("variable start index /nonexistent.restart\n", "cycle.lmp")
                 .find("input file /nonexistent.restart (-var start) does not exist"),
             std::string::npos);

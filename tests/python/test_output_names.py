@@ -13,6 +13,7 @@ from isopack_analysis.io.summary import PATHS_COLUMNS, SUMMARY_COLUMNS
 
 DECKS = Path(__file__).resolve().parents[2] / "lammps-inputs"
 NAMED = re.compile(r"c_(pk|cl)\[\$\{(packing|contact)_(\w+)\}\]")
+VALUE = re.compile(r"\$\(v_pk_(\w+):")    # a row's entry of compute packing, through state_values.lmp
 
 
 def outputs(name, prefix):
@@ -45,10 +46,13 @@ def test_each_packing_output_of_a_row_is_its_column_of_the_header(deck, columns)
     header, the compute's table and the deck say the same."""
     fields = row_fields(deck)
     assert len(fields) == len(columns)
-    known = outputs("packing_outputs.lmp", "packing")
-    named = [(column, match.group(3)) for column, field in zip(columns, fields) for match in [NAMED.search(field)]
+    values = dict(re.findall(r"^variable pk_(\w+)\s+equal c_pk\[\$\{packing_(\w+)\}\]$",
+                             (DECKS / "state_values.lmp").read_text(), re.M))
+    assert values and all(name == entry for name, entry in values.items())    # v_pk_NAME is the entry NAME
+    assert set(values) <= set(outputs("packing_outputs.lmp", "packing"))
+    named = [(column, match.group(1)) for column, field in zip(columns, fields) for match in [VALUE.search(field)]
              if match]
-    assert len(named) >= 4 and all(name in known for _, name in named)
+    assert len(named) >= 4 and all(name in values for _, name in named)
     assert [column for column, name in named] == [name for _, name in named]
 
 

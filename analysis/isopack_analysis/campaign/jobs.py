@@ -69,6 +69,14 @@ def job_decks(job):
     return ([] if job.source else ["assemble.lmp"]) + second
 
 
+def recorded_states(job):
+    """How many isotropic states a job records: its assembled state unless it starts from another series',
+    then every level of its cycle after the first (the assembled one); a stress path's are not counted."""
+    assembled = 0 if job.source else 1
+    cycle = len(cycle_pressures(job.pressure, job.pmax)) - 1 if job.cycle and not job.path else 0
+    return assembled + cycle
+
+
 def cycle_pressures(p0, pmax):
     """The imposed pressures of a cycle, as cycle.lmp computes them."""
     up = round(2.0 * math.log10(pmax / p0))

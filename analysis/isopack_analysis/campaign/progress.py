@@ -6,6 +6,7 @@ import sys
 import threading
 import time
 
+from ..io.summary import STEM
 from . import paths
 
 # The entries of system.lmp's thermo_style that are not fix press/quasistatic's vector; that vector's
@@ -46,6 +47,13 @@ def describe_thermo(values):
             f"energy {values['energy']:.1e}")
 
 
+def duration(seconds):
+    """A time left in words: '2 min', '3.5 h'."""
+    if seconds < 90:
+        return f"{seconds:.0f} s"
+    return f"{seconds / 60:.0f} min" if seconds < 5400 else f"{seconds / 3600:.1f} h"
+
+
 class Progress:
     """Prints one line per event, prefixed by the job, from several threads."""
 
@@ -54,6 +62,23 @@ class Progress:
         self.quiet_thermo = quiet_thermo
         self.lock = threading.Lock()
         self.start = time.time()
+        self.total = self.done = self.done_before = 0
+
+    def expect(self, total, done=0):
+        """The run records `total` isotropic states, `done` of them there already: each STATE line of
+        the others then says which it is, "state k of N", and the time left at the rate so far."""
+        with self.lock:
+            self.total, self.done, self.done_before, self.counting_since = total, done, done, time.time()
+
+    def state_note(self, line):
+        """' [state k of N, about T left]' for a STATE line of an isotropic state when the total is known."""
+        words = line.split()
+        with self.lock:
+            if not self.total or len(words) < 2 or not STEM.match(words[1]):
+                return ""
+            self.done = min(self.done + 1, self.total)
+            per_state = (time.time() - self.counting_since) / max(self.done - self.done_before, 1)
+            return f" [state {self.done} of {self.total}, about {duration(per_state * (self.total - self.done))} left]"
 
     def say(self, job, text):
         with self.lock:
@@ -66,7 +91,7 @@ class Progress:
         if line.startswith("WARNING: New thermo_style"):
             return    # protocol C changes the progress line and back
         if line.startswith(("STATE ", "LEVEL ", "WARNING", "ERROR", "ASSEMBLED", "CYCLE DONE")):
-            self.say(job, line.strip())
+            self.say(job, line.strip() + (self.state_note(line) if line.startswith("STATE ") else ""))
             return
         values = parse_thermo(line)
         if values is not None and not self.quiet_thermo:

@@ -9,15 +9,16 @@ the row files (analysis/isopack_analysis/io/summary.py), so a run killed at any 
 and never holds a row twice (doc/study.md). One deck is launched by analysis/isopack_analysis/campaign/launch.py.
 """
 import math
+import glob
 import os
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 
 from . import deckvars, runlock, runrecord
-from .jobs import MIN_BEADS, job_decks
+from .jobs import MIN_BEADS, job_decks, recorded_states
 from .launch import RunError, run_deck, snapshot_decks
-from ..io.summary import rebuild_paths, rebuild_summary
+from ..io.summary import STEM, rebuild_paths, rebuild_summary
 
 
 def run_job(job, run_dir, progress, ranks=1, common=None, decks=None):
@@ -117,6 +118,13 @@ def job_problems(jobs, common=None):
     return problems
 
 
+def recorded_rows(run_dir, jobs):
+    """The isotropic states of these jobs already recorded in run_dir (their states/*.row files)."""
+    names = {job.name for job in jobs}
+    stems = (os.path.basename(path)[:-len(".row")] for path in glob.glob(os.path.join(run_dir, "states", "*.row")))
+    return [stem for stem in stems if (match := STEM.match(stem)) and f"{match['series']}-{match['sample']}" in names]
+
+
 def run_jobs(jobs, run_dir, workers, progress, ranks=1, common=None, command=None, allow_changed_code=False):
     """Runs the jobs, `workers` at a time, each after those it depends on; returns the failures.
     Nothing runs (every job fails with the reason) if a deck variable is wrong or if run_dir holds
@@ -135,6 +143,7 @@ def _run_locked(jobs, run_dir, workers, progress, ranks, common, command, allow_
         return {job.name: "not run: " + runrecord.refusal(run_dir, problems) for job in jobs}
     runrecord.write(run_dir, jobs, common, command)
     rebuild_summary(run_dir)
+    progress.expect(sum(recorded_states(job) for job in jobs), len(recorded_rows(run_dir, jobs)))
     decks = snapshot_decks(run_dir)
     done = {job.name: threading.Event() for job in jobs}
     failures = {}
