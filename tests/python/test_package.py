@@ -131,6 +131,13 @@ def test_pip_installs_the_console_command_without_a_network(tmp_path, fixture_ru
                             capture_output=True, text=True, timeout=600, env=env, cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert (out / "report.md").is_file() and (out / "figures" / "fig01_phi.png").is_file()
+    # the drivers answer --help without the decks, and say where the decks are when they need them
+    env_no_root = {k: v for k, v in env.items() if k != "ISOPACK_ROOT"}
+    assert subprocess.run([str(command), "study", "--help"], capture_output=True, text=True, env=env_no_root,
+                          cwd=tmp_path).returncode == 0
+    study = subprocess.run([str(command), "study", "--series", "A", "--samples", "1", "--n", "100", "--out",
+                            str(tmp_path / "run")], capture_output=True, text=True, env=env_no_root, cwd=tmp_path)
+    assert study.returncode == 2 and "set ISOPACK_ROOT to an IsoPack checkout" in study.stderr, study.stderr
     where = subprocess.run([sys.executable, "-c", "import isopack_analysis; print(isopack_analysis.__file__)"],
                            capture_output=True, text=True, env=env, cwd=tmp_path).stdout
     assert where.startswith(str(home)), where

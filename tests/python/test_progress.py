@@ -9,7 +9,7 @@ from isopack_analysis.campaign import progress
 
 
 def test_thermo_fields_come_from_the_deck_by_name():
-    assert progress.THERMO_FIELDS == ("step", "P", "phi", "z", "stress_error", "force", "energy", "settled")
+    assert progress.system_thermo_fields() == ("step", "P", "phi", "z", "stress_error", "force", "energy", "settled")
     deck = "thermo_style custom step f_cell[${cell_z}] &\n    f_cell[${cell_phi}] f_cell  # a comment\n"
     assert progress.thermo_fields(deck) == ("step", "z", "phi", "settled")
 

@@ -6,6 +6,8 @@ analysis/ on the Python path (`eval "$(./isopack env)"` puts it there; python_en
 import os
 import subprocess
 
+from .. import AnalysisError
+
 PACKAGE_PARENT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))    # analysis/
 CHECKOUT = os.path.dirname(PACKAGE_PARENT)                                      # the checkout this package is in
 
@@ -15,7 +17,12 @@ def root_dir():
 
 
 def deck_dir():
-    return os.path.join(root_dir(), "lammps-inputs")
+    """lammps-inputs/ of the checkout; the package installed by pip has no decks: ISOPACK_ROOT names a checkout."""
+    decks = os.path.join(root_dir(), "lammps-inputs")
+    if not os.path.isdir(decks):
+        raise AnalysisError(f"{decks}: no decks there (the package installed by pip has none): set ISOPACK_ROOT "
+                            "to an IsoPack checkout, or run ./isopack from one")
+    return decks
 
 
 def python_env():

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-2.0-only
 """Progress of running decks: LAMMPS's screen lines, one line per event, prefixed by the job."""
+import functools
 import os
 import re
 import sys
@@ -25,20 +26,24 @@ def thermo_fields(deck_text):
     return tuple(fields)
 
 
-with open(os.path.join(paths.deck_dir(), "system.lmp")) as _deck:
-    THERMO_FIELDS = thermo_fields(_deck.read())
+@functools.lru_cache(maxsize=None)
+def system_thermo_fields():
+    """The columns of system.lmp's progress lines (read once, when the first line comes)."""
+    with open(os.path.join(paths.deck_dir(), "system.lmp")) as deck:
+        return thermo_fields(deck.read())
 
 
 def parse_thermo(line):
     """A progress line of system.lmp's thermo_style, as a dict, or None."""
     parts = line.split()
-    if len(parts) != len(THERMO_FIELDS):
+    fields = system_thermo_fields()
+    if len(parts) != len(fields):
         return None
     try:
         values = [float(p) for p in parts]
     except ValueError:
         return None
-    return dict(zip(THERMO_FIELDS, values))
+    return dict(zip(fields, values))
 
 
 def describe_thermo(values):
