@@ -4,7 +4,7 @@
 #   cmake -S . -B build -DLAMMPS_SOURCE_DIR=<lammps>/ -DLAMMPS_BINARY_DIR=<folder of lmp, liblammps.so>
 #
 # The plugin is not linked to liblammps: its symbols resolve against the host at dlopen. It must be
-# compiled against the source tree of exactly the host's version (lammps-notes.md), which the
+# compiled against the source tree of exactly the host's version (doc/lammps-facts.md), which the
 # plugin checks again when it is loaded.
 cmake_minimum_required(VERSION 3.16)
 project(isopack VERSION 0.1 LANGUAGES CXX)
@@ -19,7 +19,13 @@ endif()
 set(LAMMPS_SOURCE_DIR "" CACHE PATH "LAMMPS source tree (the folder holding src/ and cmake/)")
 set(LAMMPS_BINARY_DIR "" CACHE PATH "Folder holding the host's lmp and liblammps.so")
 set(LAMMPS_SIZES "smallbig" CACHE STRING "LAMMPS integer sizes of the host: smallbig, bigbig, smallsmall")
-option(ISOPACK_TESTS "Build the GoogleTest suites" ON)
+# the test suites need GoogleTest (Debian's libgtest-dev): on by default when it is found, off otherwise, so
+# that the plain recipe of doc/install.md builds the plugin on a machine without it
+find_package(GTest QUIET)
+option(ISOPACK_TESTS "Build the GoogleTest suites (default: on when GoogleTest is found)" ${GTest_FOUND})
+if(NOT ISOPACK_TESTS AND NOT GTest_FOUND)
+  message(STATUS "IsoPack: GoogleTest not found, the test suites are not built (-DISOPACK_TESTS=ON needs it)")
+endif()
 
 if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/src/version.h")
   message(FATAL_ERROR "LAMMPS_SOURCE_DIR='${LAMMPS_SOURCE_DIR}' is not a LAMMPS source tree (no src/version.h)")
@@ -109,7 +115,9 @@ if(NOT ISOPACK_TESTS)
 endif()
 
 enable_testing()
-find_package(GTest REQUIRED)
+if(NOT GTest_FOUND)
+  message(FATAL_ERROR "ISOPACK_TESTS=ON needs GoogleTest (Debian: apt-get install libgtest-dev), or -DISOPACK_TESTS=OFF")
+endif()
 
 # ------------------------------------------------ unit tests: no LAMMPS at all
 add_executable(isopack_unit_tests

@@ -18,7 +18,8 @@ import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "analysis"))
-from isopack_analysis import launch, readers    # noqa: E402
+from isopack_analysis.campaign import launch
+from isopack_analysis.io import readers    # noqa: E402
 
 # the quick settings of tests/python/test_decks.py: a small cycle in a minute or two
 QUICK = {"tol_force": 1e-3, "tol_stress": 1e-3, "tol_energy": 1e-6, "dtfrac": 0.1, "thermo_every": 20000}
@@ -38,7 +39,7 @@ def cycle(out):
     run_deck("assemble.lmp", out, "assemble.log", protocol="A", n=N_BEADS, seed=5, dir=out, imax=1e-2, **QUICK)
     run_deck("cycle.lmp", out, "cycle.log", series="A", dir=out, P0=1e4, Pmax=1e5, imax_down=1e-3,
              start=os.path.join(out, "states", "A-1-00-assemble.restart"), **QUICK)
-    rows = readers.read_summary(out)
+    rows = readers.read_summary_rows(out)
     print(f"cycle: {len(rows)} states in {out}: " + ", ".join(f"{r['state']} P={r['P']:.4g}" for r in rows))
 
 

@@ -7,8 +7,9 @@ import os
 import numpy as np
 import pytest
 
-from isopack_analysis import cli, readers
-from isopack_analysis.dataset import jobs_table
+from isopack_analysis.cli import report as cli
+from isopack_analysis.io import readers
+from isopack_analysis.campaign.export import jobs_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DATASETS = [os.path.join(ROOT, "validation", name) for name in ("n4000", "n4000-dt15")]
@@ -18,7 +19,7 @@ each_dataset = pytest.mark.parametrize("dataset", DATASETS, ids=os.path.basename
 
 
 def dataset_rows(dataset):
-    return readers.read_summary(dataset)
+    return readers.read_summary_rows(dataset)
 
 
 @each_dataset
@@ -42,7 +43,7 @@ def test_every_job_is_in_the_jobs_table_and_the_readme(dataset):
         readme = handle.read()
     missing = [job for job in jobs if f"| {job} |" not in readme]
     assert not missing, f"{dataset}/README.md does not list the jobs {missing}"
-    assert jobs_table(dataset) in readme, f"README's jobs table is stale: python3 -m isopack_analysis.dataset jobs {dataset}"
+    assert jobs_table(dataset) in readme, f"README's jobs table is stale: isopack-analysis dataset jobs {dataset}"
 
 
 @each_dataset
@@ -74,7 +75,7 @@ def test_the_dataset_alone_renders_table_one_and_the_cycle_landmarks(dataset, tm
 def test_the_paired_d_cycle_agrees_across_time_steps():
     # doc/validation.md, "Whole D jobs at the paper's size": D-1's state cycled at dtfrac 0.05
     # (validation/sweeps/pair-D4000-dt05) against its own cycle at 0.15 in validation/n4000-dt15
-    paired = {row["state"]: row for row in readers.read_summary(os.path.join(ROOT, "validation", "sweeps",
+    paired = {row["state"]: row for row in readers.read_summary_rows(os.path.join(ROOT, "validation", "sweeps",
                                                                             "pair-D4000-dt05"))}
     default = {row["state"]: row for row in dataset_rows(DATASETS[1]) if row["state"].startswith("D-1-")}
     cycle = [state for state in default if not state.endswith("-00-assemble")]
