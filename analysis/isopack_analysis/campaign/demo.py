@@ -50,9 +50,7 @@ def demo_jobs(series, n, pmax):
 
 
 def main(argv=None):
-    argv = sys.argv[1:] if argv is None else argv
-    args = parse(argv)
-    return drivers.guarded("demo", lambda: run(args, argv))
+    return drivers.driver_main("demo", parse, run, argv)
 
 
 def run(args, argv):

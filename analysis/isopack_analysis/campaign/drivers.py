@@ -54,6 +54,14 @@ def _is_negative_number(word):
         return False
 
 
+def driver_main(label, parse, run, argv=None):
+    """A driver's main: its arguments parsed (argparse exits with status 2 on a wrong one), then
+    run(args, argv) guarded."""
+    argv = sys.argv[1:] if argv is None else argv
+    args = parse(argv)
+    return guarded(label, lambda: run(args, argv))
+
+
 def guarded(label, body):
     """Runs a driver's body; a failure of its input or of the file system ends as one line naming the
     file and the cause, with status 2 (never a traceback)."""

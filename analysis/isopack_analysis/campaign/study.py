@@ -66,9 +66,7 @@ def study_jobs(series_names, samples, n, pmax=None):
 
 
 def main(argv=None):
-    argv = sys.argv[1:] if argv is None else argv
-    args = parse(argv)
-    return drivers.guarded("study", lambda: run(args, argv))
+    return drivers.driver_main("study", parse, run, argv)
 
 
 def run(args, argv):
