@@ -60,6 +60,10 @@ struct alignas(64) ContactBatch {
   // bookkeeping
   int atoms[BATCH][2];    // i, j (written with one 8-byte store)
   double *history_location[BATCH];
+  // the Coulomb cap (batch_kernel): the contacts over the limit in an uncapped pass, and how many
+  // slid in the batch before (which pass the next batch starts with; no effect on the results)
+  int slides[BATCH];
+  int previous_sliders = 0;
 
   void set_atoms(int k, int i, int j)
   {
@@ -165,80 +169,157 @@ inline __attribute__((always_inline)) void pack_history(ContactBatch *__restrict
 
 // The options are template parameters: the vectoriser does not take a select on a loop invariant.
 // Without exact_scale, follow_contact's magnitude factor is its series for every contact, which is
-// what the law uses for |e| < 1e-3 (all but fast-spinning or turning contacts); the return value
+// what the law uses for |e| < 1e-3 (all but fast-spinning or turning contacts); needs_exact_scale
 // says whether some contact needed the exact factor (then the batch is evaluated again, with it).
-// That spares a square root and a division per contact.
-template <bool affine, bool rescale, bool coulomb_total, bool uniform, bool outputs, bool exact_scale>
-inline __attribute__((always_inline)) bool batch_kernel(ContactBatch *__restrict b, int n,
-                                                        const BatchParameters &p)
+// Without capped, the Coulomb cap is only tested: T is left as it is, the contacts over the limit are
+// flagged in `slides` and counted in `sliders`, and they must be evaluated again, capped
+// (batch_kernel below). Each spares a square root and a division per contact.
+template <bool affine, bool rescale, bool coulomb_total, bool uniform, bool outputs, bool exact_scale, bool capped>
+inline __attribute__((always_inline)) void evaluate_contact(ContactBatch *__restrict b, int k,
+                                                            const BatchParameters &p, const double *gradient,
+                                                            int &needs_exact_scale, int &sliders)
 {
   const double dt = p.dt;
+  const Vec delta = {b->dx[k], b->dy[k], b->dz[k]};
+  const Vec spin_i = {b->wix[k], b->wiy[k], b->wiz[k]};
+  const Vec spin_j = {b->wjx[k], b->wjy[k], b->wjz[k]};
+  const double distance = std::sqrt(b->rsq[k]);
+  const PairGeometry g = pair_geometry(delta, distance, b->ri[k], b->rj[k], b->mi[k], b->mj[k]);
+  const Vec affine_part = affine ? affine_velocity(gradient, delta) : Vec{0.0, 0.0, 0.0};
+  const Vec relative_velocity =
+      contact_point_velocity({b->dvx[k], b->dvy[k], b->dvz[k]}, affine_part, g, spin_i, spin_j);
+
+  const HertzMindlin elastic = hertz_mindlin(uniform ? p.modulus : b->modulus[k],
+                                             uniform ? p.shear_modulus : b->shear_modulus[k],
+                                             g.effective_radius, g.overlap);
+  const double normal_velocity = dot(relative_velocity, g.normal);
+  const double viscous = viscous_force(uniform ? p.damping : b->damping[k], g.effective_mass,
+                                       elastic.normal_stiffness, normal_velocity);
+
+  Vec tangential = follow_contact<exact_scale>({b->tx[k], b->ty[k], b->tz[k]}, g.normal,
+                                               dt * normal_spin(spin_i, spin_j, g.normal), needs_exact_scale);
+  tangential = scale_down(tangential, elastic.tangential_stiffness, b->kprev[k], rescale);
+  tangential = elastic_increment(tangential, elastic.tangential_stiffness, dt, relative_velocity, normal_velocity,
+                                 g.normal);
+  const double friction = uniform ? p.friction : b->friction[k];
+  const double load = coulomb_load(elastic.normal_force, viscous, coulomb_total);
+  bool sliding;
+  if (capped) {
+    tangential = coulomb_cap(tangential, friction, load, sliding);
+  } else {
+    sliding = exceeds_coulomb_limit(tangential, coulomb_limit(friction, load));
+    b->slides[k] = sliding;
+  }
+  sliders += sliding;
+  b->tx[k] = tangential.x;
+  b->ty[k] = tangential.y;
+  b->tz[k] = tangential.z;
+  b->kprev[k] = elastic.tangential_stiffness;
+
+  const GrainLoads loads = pair_loads(g.normal, elastic.normal_force + viscous, tangential, g.lever_i, g.lever_j);
+  b->fx[k] = loads.force_on_i.x;
+  b->fy[k] = loads.force_on_i.y;
+  b->fz[k] = loads.force_on_i.z;
+  b->tix[k] = loads.torque_on_i.x;
+  b->tiy[k] = loads.torque_on_i.y;
+  b->tiz[k] = loads.torque_on_i.z;
+  b->tjx[k] = loads.torque_on_j.x;
+  b->tjy[k] = loads.torque_on_j.y;
+  b->tjz[k] = loads.torque_on_j.z;
+  if (outputs) {
+    b->nx[k] = g.normal.x;
+    b->ny[k] = g.normal.y;
+    b->nz[k] = g.normal.z;
+    b->overlap[k] = g.overlap;
+    b->distance[k] = distance;
+    b->contact_radius[k] = elastic.contact_radius;
+    b->normal_force[k] = elastic.normal_force;
+  }
+}
+
+// One pass of the law over the batch; returns whether some contact needed the exact factor.
+template <bool affine, bool rescale, bool coulomb_total, bool uniform, bool outputs, bool exact_scale,
+          bool capped = true>
+inline __attribute__((always_inline)) bool batch_kernel(ContactBatch *__restrict b, int n,
+                                                        const BatchParameters &p, int &sliders)
+{
   const double gradient[6] = {p.gradient[0], p.gradient[1], p.gradient[2], p.gradient[3], p.gradient[4], p.gradient[5]};
-  int needs_exact_scale = 0;
+  // locals, not the references: the compiler must see that the batch's stores do not change them
+  BatchParameters constants = p;
+  int needs_exact_scale = 0, batch_sliders = 0;
   // No `#pragma omp simd` on this loop: it is applied before inlining and gives the stages' struct
   // results (returned through their address) one array slot per lane, which GCC then does not
   // vectorise. After inlining the loop is plain arithmetic and selects, which GCC's vectoriser takes
   // as it is (SSE2, AVX2 and AVX-512 clones: -fopt-info-vec; speed in bench/README.md).
-  for (int k = 0; k < n; k++) {
-    const Vec delta = {b->dx[k], b->dy[k], b->dz[k]};
-    const Vec spin_i = {b->wix[k], b->wiy[k], b->wiz[k]};
-    const Vec spin_j = {b->wjx[k], b->wjy[k], b->wjz[k]};
-    const double distance = std::sqrt(b->rsq[k]);
-    const PairGeometry g = pair_geometry(delta, distance, b->ri[k], b->rj[k], b->mi[k], b->mj[k]);
-    const Vec affine_part = affine ? affine_velocity(gradient, delta) : Vec{0.0, 0.0, 0.0};
-    const Vec relative_velocity =
-        contact_point_velocity({b->dvx[k], b->dvy[k], b->dvz[k]}, affine_part, g, spin_i, spin_j);
-
-    const HertzMindlin elastic = hertz_mindlin(uniform ? p.modulus : b->modulus[k],
-                                               uniform ? p.shear_modulus : b->shear_modulus[k],
-                                               g.effective_radius, g.overlap);
-    const double normal_velocity = dot(relative_velocity, g.normal);
-    const double viscous = viscous_force(uniform ? p.damping : b->damping[k], g.effective_mass,
-                                         elastic.normal_stiffness, normal_velocity);
-
-    Vec tangential = follow_contact<exact_scale>({b->tx[k], b->ty[k], b->tz[k]}, g.normal,
-                                                 dt * normal_spin(spin_i, spin_j, g.normal), needs_exact_scale);
-    tangential = scale_down(tangential, elastic.tangential_stiffness, b->kprev[k], rescale);
-    tangential = elastic_increment(tangential, elastic.tangential_stiffness, dt, relative_velocity, normal_velocity,
-                                   g.normal);
-    bool sliding;
-    tangential = coulomb_cap(tangential, uniform ? p.friction : b->friction[k],
-                             coulomb_load(elastic.normal_force, viscous, coulomb_total), sliding);
-    b->tx[k] = tangential.x;
-    b->ty[k] = tangential.y;
-    b->tz[k] = tangential.z;
-    b->kprev[k] = elastic.tangential_stiffness;
-
-    const GrainLoads loads = pair_loads(g.normal, elastic.normal_force + viscous, tangential, g.lever_i, g.lever_j);
-    b->fx[k] = loads.force_on_i.x;
-    b->fy[k] = loads.force_on_i.y;
-    b->fz[k] = loads.force_on_i.z;
-    b->tix[k] = loads.torque_on_i.x;
-    b->tiy[k] = loads.torque_on_i.y;
-    b->tiz[k] = loads.torque_on_i.z;
-    b->tjx[k] = loads.torque_on_j.x;
-    b->tjy[k] = loads.torque_on_j.y;
-    b->tjz[k] = loads.torque_on_j.z;
-    if (outputs) {
-      b->nx[k] = g.normal.x;
-      b->ny[k] = g.normal.y;
-      b->nz[k] = g.normal.z;
-      b->overlap[k] = g.overlap;
-      b->distance[k] = distance;
-      b->contact_radius[k] = elastic.contact_radius;
-      b->normal_force[k] = elastic.normal_force;
-    }
-  }
+  for (int k = 0; k < n; k++)
+    evaluate_contact<affine, rescale, coulomb_total, uniform, outputs, exact_scale, capped>(
+        b, k, constants, gradient, needs_exact_scale, batch_sliders);
+  sliders += batch_sliders;
   return needs_exact_scale != 0;
 }
 
+template <bool affine, bool rescale, bool coulomb_total, bool uniform, bool outputs, bool exact_scale>
+inline __attribute__((always_inline)) bool batch_kernel(ContactBatch *__restrict b, int n,
+                                                        const BatchParameters &p)
+{
+  int sliders = 0;
+  return batch_kernel<affine, rescale, coulomb_total, uniform, outputs, exact_scale>(b, n, p, sliders);
+}
+
+// The series pass, then the exact one if some contact needs it; returns the count of sliders.
+template <bool affine, bool rescale, bool coulomb_total, bool uniform, bool outputs, bool capped>
+inline __attribute__((always_inline)) int scaled_passes(ContactBatch *__restrict b, int n, const BatchParameters &p,
+                                                        bool &exact_scale)
+{
+  int sliders = 0;
+  exact_scale = batch_kernel<affine, rescale, coulomb_total, uniform, outputs, false, capped>(b, n, p, sliders);
+  if (!exact_scale) return sliders;
+  unpack_history(b, n);    // the history arrays are in and out
+  sliders = 0;
+  batch_kernel<affine, rescale, coulomb_total, uniform, outputs, true, capped>(b, n, p, sliders);
+  return sliders;
+}
+
+// The contacts flagged over the limit by an uncapped pass, evaluated again one by one, capped.
+template <bool affine, bool rescale, bool coulomb_total, bool uniform, bool outputs>
+inline __attribute__((always_inline)) void cap_sliders(ContactBatch *__restrict b, int n, const BatchParameters &p,
+                                                       bool exact_scale)
+{
+  const double gradient[6] = {p.gradient[0], p.gradient[1], p.gradient[2], p.gradient[3], p.gradient[4], p.gradient[5]};
+  int needs_exact_scale = 0, sliders = 0;
+  for (int k = 0; k < n; k++) {
+    if (!b->slides[k]) continue;
+    b->tx[k] = b->history[k][0];    // the history arrays are in and out
+    b->ty[k] = b->history[k][1];
+    b->tz[k] = b->history[k][2];
+    b->kprev[k] = b->history[k][3];
+    if (exact_scale)
+      evaluate_contact<affine, rescale, coulomb_total, uniform, outputs, true, true>(b, k, p, gradient,
+                                                                                     needs_exact_scale, sliders);
+    else
+      evaluate_contact<affine, rescale, coulomb_total, uniform, outputs, false, true>(b, k, p, gradient,
+                                                                                      needs_exact_scale, sliders);
+  }
+}
+
+// The Coulomb cap only where it is needed. In a packing near equilibrium few contacts slide: the
+// batch is evaluated uncapped, then its few sliders again, capped, one by one. Where many slide
+// (more than FEW_SLIDERS in the batch), the whole batch is evaluated again capped, and the next batch
+// is capped at once, until one has few sliders again. Every path gives the same bits.
+constexpr int FEW_SLIDERS = 2;
 template <bool affine, bool rescale, bool coulomb_total, bool uniform, bool outputs>
 inline __attribute__((always_inline)) void batch_kernel(ContactBatch *__restrict b, int n,
                                                         const BatchParameters &p)
 {
-  if (!batch_kernel<affine, rescale, coulomb_total, uniform, outputs, false>(b, n, p)) return;
-  unpack_history(b, n);    // the history arrays are in and out
-  batch_kernel<affine, rescale, coulomb_total, uniform, outputs, true>(b, n, p);
+  bool exact_scale;
+  if (b->previous_sliders <= FEW_SLIDERS) {
+    const int sliders = scaled_passes<affine, rescale, coulomb_total, uniform, outputs, false>(b, n, p, exact_scale);
+    b->previous_sliders = sliders;
+    if (sliders == 0) return;
+    if (sliders <= FEW_SLIDERS) return cap_sliders<affine, rescale, coulomb_total, uniform, outputs>(b, n, p, exact_scale);
+    unpack_history(b, n);
+  }
+  b->previous_sliders = scaled_passes<affine, rescale, coulomb_total, uniform, outputs, true>(b, n, p, exact_scale);
 }
 
 template <bool affine, bool rescale, bool coulomb_total>

@@ -251,11 +251,23 @@ ISOPACK_STAGE Vec elastic_increment(Vec tangential_force, double tangential_stif
 }
 
 // Stage 4, Coulomb: |T| <= mu max(load, 0), load = N (paper) or N + N_v (coulomb total).
+ISOPACK_STAGE double coulomb_limit(double friction, double load)
+{
+  return friction * (load > 0.0 ? load : 0.0);
+}
+
+// Whether T exceeds the limit: the test of coulomb_cap, alone, for the batch's first pass, which
+// spares the cap's square root and division where no contact slides (contact_batch.h).
+ISOPACK_STAGE bool exceeds_coulomb_limit(Vec tangential_force, double limit)
+{
+  return dot(tangential_force, tangential_force) > limit * limit;
+}
+
 ISOPACK_STAGE Vec coulomb_cap(Vec tangential_force, double friction, double load, bool &sliding)
 {
-  const double limit = friction * (load > 0.0 ? load : 0.0);
+  const double limit = coulomb_limit(friction, load);
   const double magnitude_sq = dot(tangential_force, tangential_force);
-  sliding = magnitude_sq > limit * limit;
+  sliding = exceeds_coulomb_limit(tangential_force, limit);
   return select(sliding, (limit / std::sqrt(magnitude_sq)) * tangential_force, tangential_force);
 }
 

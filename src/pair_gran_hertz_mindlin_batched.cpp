@@ -30,16 +30,42 @@ void evaluate_batch(ContactBatch *__restrict b, int n, const BatchParameters &p)
   isopack::evaluate_batch_kernel(b, n, p);
 }
 
+// The cell fix's stiffness sums (cell_controller.h) of a batch: their terms in a loop the compiler
+// vectorises, before the scatter, which adds them contact by contact in gather order, as the scalar
+// loop does (the same bits), along with the forces: one pass over the batch for both.
+// terms: the stiffness weights along x, y, z, then the virial weight.
+ISOPACK_BATCH_CLONES
+void stiffness_terms(const ContactBatch *__restrict b, int count, double (*__restrict terms)[BATCH])
+{
+  using Sums = isopack::AffineStiffnessSums;
+  for (int k = 0; k < count; k++) {
+    const double weighted_radius = 1.0 * b->contact_radius[k];    // weight 1, as add_contact_radius's default
+    terms[0][k] = Sums::stiffness_term(weighted_radius, b->distance[k], b->nx[k]);
+    terms[1][k] = Sums::stiffness_term(weighted_radius, b->distance[k], b->ny[k]);
+    terms[2][k] = Sums::stiffness_term(weighted_radius, b->distance[k], b->nz[k]);
+    terms[3][k] = Sums::virial_term(weighted_radius, b->overlap[k], b->distance[k]);
+  }
+}
+
 // Forces, torques and history of a batch to the atoms and the contacts, in gather order. A free
 // function with restrict pointers and no calls: the compiler need not reload the batch after every
 // store to f. The pairs of one atom i follow each other (LAMMPS's half list is by i): its force and
 // torque are summed in registers while i stays, and stored when it changes, which spares a chain of
 // store, reload and add through memory from one contact to the next. The additions are those of
 // add_pair_loads in the same order (i is never the j of its own pairs): the same bits.
+template <bool stiffness>
 void scatter_batch(const ContactBatch *__restrict b, int count, double *__restrict f, double *__restrict torque,
-                   int nlocal, int newton_pair)
+                   int nlocal, int newton_pair, const double (*__restrict terms)[BATCH],
+                   isopack::AffineStiffnessSums *sums, const tagint *tag)
 {
   if (count == 0) return;
+  // the stiffness sums in registers through the loop: x, y, z, virial, contacts
+  double running[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  if (stiffness) {
+    for (int d = 0; d < 3; d++) running[d] = sums->stiffness_weight[d];
+    running[3] = sums->virial_weight;
+    running[4] = sums->contacts;
+  }
   int current = b->atoms[0][0];
   double force_i[3], torque_i[3];
   for (int d = 0; d < 3; d++) {
@@ -49,6 +75,11 @@ void scatter_batch(const ContactBatch *__restrict b, int count, double *__restri
   for (int k = 0; k < count; k++) {
     const int i = b->atoms[k][0], j = b->atoms[k][1];
     b->store_history(k, b->history_location[k]);
+    // a contact with a ghost j and newton off is counted by the rank of the lower tag
+    if (stiffness && (newton_pair || j < nlocal || tag[i] < tag[j])) {
+      for (int m = 0; m < 4; m++) running[m] += terms[m][k];
+      running[4] += 1.0;
+    }
     if (i != current) {
       for (int d = 0; d < 3; d++) {
         f[3 * current + d] = force_i[d];
@@ -75,41 +106,12 @@ void scatter_batch(const ContactBatch *__restrict b, int count, double *__restri
     f[3 * current + d] = force_i[d];
     torque[3 * current + d] = torque_i[d];
   }
+  if (!stiffness) return;
+  for (int d = 0; d < 3; d++) sums->stiffness_weight[d] = running[d];
+  sums->virial_weight = running[3];
+  sums->contacts = running[4];
 }
 
-// The cell fix's stiffness sums (cell_controller.h) of a batch: the terms in a loop the compiler
-// vectorises, then their additions contact by contact in gather order, as the scalar loop adds them
-// (the same bits). A contact with a ghost j and newton off is counted by the rank of the lower tag.
-ISOPACK_BATCH_CLONES
-void add_batch_stiffness(const ContactBatch *__restrict b, int count, isopack::AffineStiffnessSums &sums,
-                         const tagint *tag, int nlocal, int newton_pair)
-{
-  using Sums = isopack::AffineStiffnessSums;
-  double terms[4][BATCH];
-  for (int k = 0; k < count; k++) {
-    const double weighted_radius = 1.0 * b->contact_radius[k];    // weight 1, as add_contact_radius's default
-    terms[0][k] = Sums::stiffness_term(weighted_radius, b->distance[k], b->nx[k]);
-    terms[1][k] = Sums::stiffness_term(weighted_radius, b->distance[k], b->ny[k]);
-    terms[2][k] = Sums::stiffness_term(weighted_radius, b->distance[k], b->nz[k]);
-    terms[3][k] = Sums::virial_term(weighted_radius, b->overlap[k], b->distance[k]);
-  }
-  double x = sums.stiffness_weight[0], y = sums.stiffness_weight[1], z = sums.stiffness_weight[2];
-  double virial = sums.virial_weight, contacts = sums.contacts;
-  for (int k = 0; k < count; k++) {
-    const int i = b->atoms[k][0], j = b->atoms[k][1];
-    if (!(newton_pair || j < nlocal || tag[i] < tag[j])) continue;
-    x += terms[0][k];
-    y += terms[1][k];
-    z += terms[2][k];
-    virial += terms[3][k];
-    contacts += 1.0;
-  }
-  sums.stiffness_weight[0] = x;
-  sums.stiffness_weight[1] = y;
-  sums.stiffness_weight[2] = z;
-  sums.virial_weight = virial;
-  sums.contacts = contacts;
-}
 }    // namespace
 
 void PairGranHertzMindlin::compute_batched(int eflag, const double *gradient, bool affine)
@@ -189,9 +191,15 @@ void PairGranHertzMindlin::flush_batch(int count, int eflag)
 {
   ContactBatch &b = *batch;
   evaluate_batch(&b, count, *batch_parameters);
-  scatter_batch(&b, count, atom->f[0], atom->torque[0], atom->nlocal, force->newton_pair);
-  // after the scatter, in the same order: the sums are the scalar loop's
-  if (sum_stiffness) add_batch_stiffness(&b, count, *stiffness_sums, atom->tag, atom->nlocal, force->newton_pair);
+  if (sum_stiffness) {
+    double terms[4][BATCH];
+    stiffness_terms(&b, count, terms);
+    scatter_batch<true>(&b, count, atom->f[0], atom->torque[0], atom->nlocal, force->newton_pair, terms,
+                        stiffness_sums.get(), atom->tag);
+  } else {
+    scatter_batch<false>(&b, count, atom->f[0], atom->torque[0], atom->nlocal, force->newton_pair, nullptr, nullptr,
+                         atom->tag);
+  }
   if (evflag)
     for (int k = 0; k < count; k++) tally_batch_entry(k, eflag);
 }

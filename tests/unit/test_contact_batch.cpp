@@ -79,9 +79,10 @@ void expect_equal(double x, double y, double z, const Vec &expected)
 }
 
 // fast_turns = false leaves out kinds 4 and 5, the contacts that need the exact magnitude factor of
-// follow_contact: the batch is then evaluated once, with the series.
-void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bool uniform = false,
-                               bool fast_turns = true, int n = BATCH - 3)
+// follow_contact: the batch is then evaluated once, with the series. previous_sliders: as if the
+// batch before had that many sliders (which pass caps, batch_kernel). Returns the count of sliders.
+int expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bool uniform = false,
+                              bool fast_turns = true, int n = BATCH - 3, int previous_sliders = 0)
 {
   std::mt19937_64 rng(42);
   const double dt = 5e-8;
@@ -117,6 +118,7 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bo
     if (uniform) batch.modulus[k] = batch.shear_modulus[k] = batch.friction[k] = batch.damping[k] = NAN;
   }
   evaluate_batch_kernel(&batch, 0, parameters);    // an empty batch does nothing
+  batch.previous_sliders = previous_sliders;
   evaluate_batch_kernel(&batch, n, parameters);
 
   int sliding = 0, scaled_down = 0;
@@ -147,9 +149,10 @@ void expect_same_as_scalar_law(bool affine, bool rescale, bool coulomb_total, bo
     EXPECT_EQ(batch.contact_radius[k], force.contact_radius);
     EXPECT_EQ(batch.normal_force[k], force.normal_force);
   }
-  if (n < 7) return;    // fewer than one contact of each kind
+  if (n < 7) return sliding;    // fewer than one contact of each kind
   EXPECT_GT(sliding, 0);
   EXPECT_GT(scaled_down, 0);
+  return sliding;
 }
 
 }    // namespace
@@ -276,6 +279,23 @@ TEST(ContactBatch, EntriesBeyondTheCountAreLeftAlone)
       EXPECT_EQ(batch.fx[k], -7.0);
       EXPECT_EQ(batch.history[k][0], -7.0);
       EXPECT_EQ(batch.kprev[k], -7.0);
+    }
+  }
+}
+
+// The three ways of the Coulomb cap (batch_kernel): a batch with few sliders (evaluated uncapped, then
+// its sliders again, capped, one by one), one with many (evaluated again, capped), and one after a
+// batch with many (capped at once): the scalar law's bits in each.
+TEST(ContactBatch, EqualsScalarLawWhicheverPassCaps)
+{
+  for (int previous : {0, FEW_SLIDERS + 1}) {
+    for (int flags = 0; flags < 8; flags++) {
+      for (int n : {4, 6}) {    // kinds 0-3, then 4 and 5 too, which need the exact factor of follow_contact
+        const int few = expect_same_as_scalar_law(flags & 4, flags & 2, flags & 1, false, true, n, previous);
+        EXPECT_GE(few, 1);
+        EXPECT_LE(few, FEW_SLIDERS);
+      }
+      EXPECT_GT(expect_same_as_scalar_law(flags & 4, flags & 2, flags & 1, false, true, BATCH, previous), FEW_SLIDERS);
     }
   }
 }
