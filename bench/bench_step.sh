@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-2.0-only
 # The cost of one quasistatic step (issue 26): the committed jammed state of 4000 beads at 100 kPa
 # (bench/step/jammed_4000.data.gz, made by bench/step/make_state.lmp), three stacks side by side in one
 # run, alternating inside each repeat so that load from elsewhere hits all alike:

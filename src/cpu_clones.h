@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 // ISOPACK_BATCH_CLONES: the CPU builds of a vectorised loop (GCC's target_clones), for the pair style's
 // batch loop and near-pair check and the cell fix's reductions over the atoms. Dispatched at load
 // time on the CPU (ifunc): SSE2 (any x86-64), AVX2 (x86-64-v3), AVX-512 (x86-64-v4).

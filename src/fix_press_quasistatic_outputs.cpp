@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-2.0-only
 /* ----------------------------------------------------------------------
    IsoPack: fix press/quasistatic (doc/fix_press_quasistatic.md): what it gives out, its outputs
    (f_ID, f_ID[i]: press_quasistatic_outputs.h) and the cell's state in restart files, and the origin

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-2.0-only
 """Tables of bench/bench_step.sh: ns per atom-step of LAMMPS's timer breakdown.
 
   bench_step.py table LOG_DIR      the stacks side by side (best of the repeats), ratios to ours
