@@ -31,7 +31,7 @@
 using namespace LAMMPS_NS;
 
 // Fixed IDs, unique to the plugin: a numbered ID (as gran/hertz/history uses) changes after `clear`
-// and the history in a restart file would no longer find its fix (lammps-notes.md).
+// and the history in a restart file would no longer find its fix (doc/lammps-facts.md, "Contact history").
 static const char HISTORY_FIX_ID[] = "ISOPACK_HERTZ_MINDLIN_HISTORY";
 static const char HISTORY_DUMMY_ID[] = "ISOPACK_HERTZ_MINDLIN_HISTORY_DUMMY";
 
