@@ -189,27 +189,26 @@ inline __attribute__((always_inline)) void evaluate_contact(ContactBatch *__rest
   const Vec relative_velocity =
       contact_point_velocity({b->dvx[k], b->dvy[k], b->dvz[k]}, affine_part, g, spin_i, spin_j);
 
-  const HertzMindlin elastic = hertz_mindlin(uniform ? p.modulus : b->modulus[k],
-                                             uniform ? p.shear_modulus : b->shear_modulus[k],
-                                             g.effective_radius, g.overlap);
-  const double normal_velocity = dot(relative_velocity, g.normal);
-  const double viscous = viscous_force(uniform ? p.damping : b->damping[k], g.effective_mass,
-                                       elastic.normal_stiffness, normal_velocity);
-
-  Vec tangential = follow_contact<exact_scale>({b->tx[k], b->ty[k], b->tz[k]}, g.normal,
-                                               dt * normal_spin(spin_i, spin_j, g.normal), needs_exact_scale);
-  tangential = scale_down(tangential, elastic.tangential_stiffness, b->kprev[k], rescale);
-  tangential = elastic_increment(tangential, elastic.tangential_stiffness, dt, relative_velocity, normal_velocity,
-                                 g.normal);
-  const double friction = uniform ? p.friction : b->friction[k];
-  const double load = coulomb_load(elastic.normal_force, viscous, coulomb_total);
-  bool sliding;
-  if (capped) {
-    tangential = coulomb_cap(tangential, friction, load, sliding);
-  } else {
-    sliding = exceeds_coulomb_limit(tangential, coulomb_limit(friction, load));
-    b->slides[k] = sliding;
-  }
+  const ContactInput in = {uniform ? p.modulus : b->modulus[k],
+                           uniform ? p.shear_modulus : b->shear_modulus[k],
+                           g.effective_radius,
+                           g.overlap,
+                           uniform ? p.damping : b->damping[k],
+                           g.effective_mass,
+                           relative_velocity,
+                           g.normal,
+                           dt * normal_spin(spin_i, spin_j, g.normal),
+                           {b->tx[k], b->ty[k], b->tz[k]},
+                           b->kprev[k],
+                           uniform ? p.friction : b->friction[k],
+                           dt};
+  const ContactStages s =
+      contact_stages<exact_scale, true, capped>(in, rescale, coulomb_total, needs_exact_scale);
+  const HertzMindlin &elastic = s.elastic;
+  const double viscous = s.viscous;
+  const Vec tangential = s.tangential;
+  const bool sliding = s.sliding;
+  if (!capped) b->slides[k] = sliding;
   sliders += sliding;
   b->tx[k] = tangential.x;
   b->ty[k] = tangential.y;

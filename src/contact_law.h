@@ -351,38 +351,84 @@ inline double dissipation_rate(const ContactForce &force, Vec relative_velocity,
   return rate;
 }
 
+// What one contact's update reads, for contact_stages.
+struct ContactInput {
+  double modulus, shear_modulus;            // E* and G* of the pair
+  double effective_radius, overlap;         // R*, h
+  double damping, effective_mass;           // fraction of critical, m*
+  Vec relative_velocity, normal;            // at the contact point; n from j to i
+  double spin_angle;                        // dt times the spin about n
+  Vec tangential_force;                     // T carried from the last step
+  double previous_stiffness;                // K_T of the last step
+  double friction, dt;
+};
+
+// Each stage's result, for the callers that report more than the new T.
+struct ContactStages {
+  HertzMindlin elastic;
+  double normal_velocity, viscous;          // v.n and N_v
+  Vec carried, scaled;                      // T followed with the contact; then scaled down
+  Vec tangential;                           // the new T (capped, or only tested: `sliding`)
+  bool sliding;
+};
+
+// The stages of one contact update in their order (doc/model.md section 3, stages 1-4), written
+// once: evaluate_contact below (the scalar path) and contact_batch.h's loop both call it. Without
+// advance (LAMMPS's set-up force evaluation) T is that of the stored state, only capped. Without
+// capped, the Coulomb cap is only tested (the batch's first pass).
+template <bool exact_scale, bool advance, bool capped>
+ISOPACK_STAGE ContactStages contact_stages(const ContactInput &in, bool rescale, bool coulomb_total,
+                                           int &needs_exact_scale)
+{
+  ContactStages s;
+  s.elastic = hertz_mindlin(in.modulus, in.shear_modulus, in.effective_radius, in.overlap);
+  s.normal_velocity = dot(in.relative_velocity, in.normal);
+  s.viscous = viscous_force(in.damping, in.effective_mass, s.elastic.normal_stiffness, s.normal_velocity);
+  s.carried = follow_contact<exact_scale>(in.tangential_force, in.normal, advance ? in.spin_angle : 0.0,
+                                          needs_exact_scale);
+  s.scaled = advance ? scale_down(s.carried, s.elastic.tangential_stiffness, in.previous_stiffness, rescale)
+                     : s.carried;
+  Vec tangential = advance ? elastic_increment(s.scaled, s.elastic.tangential_stiffness, in.dt,
+                                               in.relative_velocity, s.normal_velocity, in.normal)
+                           : s.scaled;
+  const double load = coulomb_load(s.elastic.normal_force, s.viscous, coulomb_total);
+  if (capped) {
+    tangential = coulomb_cap(tangential, in.friction, load, s.sliding);
+  } else {
+    s.sliding = exceeds_coulomb_limit(tangential, coulomb_limit(in.friction, load));
+  }
+  s.tangential = tangential;
+  return s;
+}
+
 // One update of a contact (doc/model.md section 3, stages 1-4). With advance == false (LAMMPS's set-up
 // force evaluation) the history is left as it is and the force is that of the stored state.
 inline ContactForce evaluate_contact(const ContactCoefficients &coeff, const LawOptions &options,
                                      const ContactState &state, double dt, TangentialHistory &history,
                                      bool advance)
 {
+  const ContactInput in = {coeff.effective_modulus, coeff.effective_shear_modulus, state.effective_radius,
+                           state.overlap, coeff.damping_ratio, state.effective_mass, state.relative_velocity,
+                           state.normal, dt * state.normal_spin, history.tangential_force,
+                           history.previous_tangential_stiffness, coeff.friction, dt};
+  int needs_exact_scale = 0;
+  const ContactStages s =
+      advance ? contact_stages<true, true, true>(in, options.rescale, options.coulomb_total, needs_exact_scale)
+              : contact_stages<true, false, true>(in, options.rescale, options.coulomb_total, needs_exact_scale);
   ContactForce force;
-  const HertzMindlin elastic = hertz_mindlin(coeff.effective_modulus, coeff.effective_shear_modulus,
-                                             state.effective_radius, state.overlap);
-  force.contact_radius = elastic.contact_radius;
-  force.normal_force = elastic.normal_force;
-  force.normal_stiffness = elastic.normal_stiffness;
-  force.tangential_stiffness = elastic.tangential_stiffness;
-  const double normal_velocity = dot(state.relative_velocity, state.normal);
-  force.viscous_force = viscous_force(coeff.damping_ratio, state.effective_mass, force.normal_stiffness,
-                                      normal_velocity);
-
-  Vec tangential = follow_contact(history.tangential_force, state.normal, advance ? dt * state.normal_spin : 0.0);
-  force.stiffness_loss = 0.0;
-  if (advance) {
-    const double previous_stiffness = history.previous_tangential_stiffness;
-    const double carried_sq = options.track_dissipation ? dot(tangential, tangential) : 0.0;
-    tangential = scale_down(tangential, force.tangential_stiffness, previous_stiffness, options.rescale);
-    if (carried_sq > 0.0 && previous_stiffness > 0.0)
-      force.stiffness_loss =
-          stiffness_loss(carried_sq, dot(tangential, tangential), force.tangential_stiffness, previous_stiffness);
-    tangential = elastic_increment(tangential, force.tangential_stiffness, dt, state.relative_velocity,
-                                   normal_velocity, state.normal);
-  }
-  tangential = coulomb_cap(tangential, coeff.friction,
-                           coulomb_load(force.normal_force, force.viscous_force, options.coulomb_total),
-                           force.sliding);
+  force.contact_radius = s.elastic.contact_radius;
+  force.normal_force = s.elastic.normal_force;
+  force.normal_stiffness = s.elastic.normal_stiffness;
+  force.tangential_stiffness = s.elastic.tangential_stiffness;
+  force.viscous_force = s.viscous;
+  const double normal_velocity = s.normal_velocity;
+  const double carried_sq = advance && options.track_dissipation ? dot(s.carried, s.carried) : 0.0;
+  force.stiffness_loss = carried_sq > 0.0 && history.previous_tangential_stiffness > 0.0
+                             ? stiffness_loss(carried_sq, dot(s.scaled, s.scaled), force.tangential_stiffness,
+                                              history.previous_tangential_stiffness)
+                             : 0.0;
+  const Vec tangential = s.tangential;
+  force.sliding = s.sliding;
   force.tangential_force = tangential;
 
   if (advance) {
