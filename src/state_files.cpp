@@ -37,9 +37,7 @@ std::string optional_keywords(int narg, char **arg, int first, bool may_append, 
       if (value != "yes" && value != "no") return "files: expected yes or no, got '" + value + "'";
       *files = value == "yes";
       i += 2;
-      continue;
-    }
-    if (keyword == "fields" && i + 1 < narg) {
+    } else if (keyword == "fields" && i + 1 < narg) {
       char *end = nullptr;
       const long value = std::strtol(arg[i + 1], &end, 10);
       if (*end || value < 0) return std::string("fields: expected a count >= 0 (0: any), got '") + arg[i + 1] + "'";
@@ -54,6 +52,13 @@ std::string optional_keywords(int narg, char **arg, int first, bool may_append, 
     }
   }
   return "";
+}
+
+// The path without its `suffix`, or empty if it does not end in it.
+std::string without_suffix(const std::string &path, const std::string &suffix)
+{
+  const bool ends = path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return ends ? path.substr(0, path.size() - suffix.size()) : "";
 }
 
 }    // namespace
@@ -161,18 +166,10 @@ std::string StateFiles::check(int narg, char **arg, bool &complete)
 std::string StateFiles::verify(int, char **arg)
 {
   if (comm->me != 0) return "";
-  std::string stem = arg[1];
-  const std::string suffix = ".restart";
-  if (stem.size() <= suffix.size() || stem.compare(stem.size() - suffix.size(), suffix.size(), suffix) != 0)
-    return std::string("state_files verify: expected a restart file STEM.restart, got '") + arg[1] + "'";
-  stem.resize(stem.size() - suffix.size());
+  const std::string stem = without_suffix(arg[1], ".restart");
+  if (stem.empty()) return std::string("state_files verify: expected a restart file STEM.restart, got '") + arg[1] + "'";
   std::string problem = isopack::state_file_problem(stem, "restart");
-  std::string manifest;
-  if (problem.empty() && isopack::read_text(stem + ".check", manifest)) {
-    const std::string expected = isopack::manifest_line("restart", isopack::digest_file(arg[1]));
-    if (manifest.find(expected) == std::string::npos)
-      problem = std::string(arg[1]) + " differs from its size and checksum in " + stem + ".check (corrupt)";
-  }
+  if (problem.empty()) problem = isopack::manifest_problem(stem, "restart");
   return problem.empty() ? "" : "state_files verify: " + problem + "; recompute that state (move its .row aside) or restore the file";
 }
 
@@ -186,10 +183,8 @@ std::string StateFiles::field(int narg, char **arg, std::string &value)
     return std::string("state_files field: '") + arg[2] + "' is not one of the columns given after 'columns'";
   value = narg == 8 ? arg[7] : "NONE";
   if (comm->me != 0) return "";
-  std::string row = arg[1];
-  const std::string suffix = ".restart";
-  if (row.size() > suffix.size() && row.compare(row.size() - suffix.size(), suffix.size(), suffix) == 0)
-    row.replace(row.size() - suffix.size(), suffix.size(), ".row");
+  const std::string stem = without_suffix(arg[1], ".restart");
+  const std::string row = stem.empty() ? std::string(arg[1]) : stem + ".row";
   std::string text;
   if (!isopack::read_text(row, text) || !isopack::row_problem(row, 0).empty()) return "";
   const auto fields = isopack::split_fields(text.substr(0, text.size() - 1));

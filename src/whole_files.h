@@ -44,7 +44,6 @@ inline uint32_t crc32_update(uint32_t crc, const unsigned char *bytes, size_t co
 }
 
 struct FileDigest {
-  bool readable = false;
   uint64_t size = 0;
   uint32_t crc = 0;
 };
@@ -60,7 +59,6 @@ inline FileDigest digest_file(const std::string &path)
     digest.crc = crc32_update(digest.crc, buffer.data(), count);
     digest.size += count;
   }
-  digest.readable = !std::ferror(file);
   std::fclose(file);
   return digest;
 }
@@ -208,26 +206,29 @@ inline std::string manifest_line(const std::string &suffix, const FileDigest &di
   return suffix + " " + std::to_string(digest.size) + " " + crc + "\n";
 }
 
-// Empty if the state's restart and each of its dumps that is present are whole and, where <stem>.check
-// exists, as it lists; else what is wrong, naming the file. A dump may be missing (deleted to save
-// space: the restart is what a resumed deck reads); a state written before manifests existed is
-// checked for wholeness only.
-inline std::string state_problem(const std::string &stem)
+// Empty if <stem>.check is absent (a state written before manifests existed) or lists <stem>.<suffix>
+// with its present size and checksum; else what is wrong, naming the file.
+inline std::string manifest_problem(const std::string &stem, const std::string &suffix)
 {
   std::string manifest;
-  const bool listed = read_text(stem + ".check", manifest);
-  const auto lines = split_lines(manifest);
+  if (!read_text(stem + ".check", manifest)) return "";
+  const std::string expected = manifest_line(suffix, digest_file(stem + "." + suffix));
+  for (const auto &line : split_lines(manifest))
+    if (line + "\n" == expected) return "";
+  return stem + "." + suffix + " differs from its size and checksum in " + stem + ".check (corrupt)";
+}
+
+// Empty if the state's restart and each of its dumps that is present are whole and as its manifest
+// lists; else what is wrong, naming the file. A dump may be missing (deleted to save space: the
+// restart is what a resumed deck reads).
+inline std::string state_problem(const std::string &stem)
+{
   for (const auto &suffix : state_file_suffixes()) {
-    const std::string path = stem + "." + suffix;
     struct stat present {};
-    if (suffix != "restart" && stat(path.c_str(), &present) != 0) continue;
-    const std::string problem = state_file_problem(stem, suffix);
+    if (suffix != "restart" && stat((stem + "." + suffix).c_str(), &present) != 0) continue;
+    std::string problem = state_file_problem(stem, suffix);
+    if (problem.empty()) problem = manifest_problem(stem, suffix);
     if (!problem.empty()) return problem;
-    if (!listed) continue;
-    const std::string expected = manifest_line(suffix, digest_file(path));
-    bool found = false;
-    for (const auto &line : lines) found = found || line + "\n" == expected;
-    if (!found) return path + " differs from its size and checksum in " + stem + ".check (corrupt)";
   }
   return "";
 }
