@@ -199,5 +199,6 @@ def read_state(run_dir, state):
     for suffix in ("grains", "contacts"):
         problem = statefiles.file_problem(os.path.join(run_dir, "states", state), suffix)
         if problem:
-            raise AnalysisError(f"{problem}: not read; the state is recomputed when the run resumes")
+            raise AnalysisError(f"{problem}: not read (doc/study.md, \"Resuming\": a resumed deck recomputes "
+                                f"the state it continues from; an earlier one only with the states after it)")
     return (read_dump(grains_path, GRAIN_REQUIRED), read_dump(contacts_path, CONTACT_REQUIRED))

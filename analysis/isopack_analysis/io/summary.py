@@ -43,8 +43,10 @@ def row_problem(text, fields, width):
 
 
 def warn_torn(path, problem):
-    """A row that is not read: said once, with its file (the deck recomputes its state when it resumes)."""
-    print(f"isopack: {path} {problem}: not read; its state is recomputed when the run resumes", file=sys.stderr)
+    """A row that is not read: said once, with its file (a resumed deck moves it aside and recomputes
+    the state, or stops if a later state is complete: doc/study.md, "Resuming")."""
+    print(f"isopack: {path} {problem}: not read; a resumed deck recomputes that state (doc/study.md, \"Resuming\")",
+          file=sys.stderr)
 
 
 def _row_files(run_dir, of_a_path):
