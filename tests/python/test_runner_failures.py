@@ -66,6 +66,29 @@ def test_lammps_own_error_line_comes_first(tmp_path, monkeypatch):
     assert "assemble.lmp failed: ERROR: Unrecognized pair style 'gran/hertz/mindlin'" in message
 
 
+def test_a_plugin_that_did_not_load_is_said_with_lammps_reason(tmp_path, monkeypatch):
+    """A plugin built for another LAMMPS version fails in dlopen; LAMMPS then stops at the first IsoPack
+    command with "Unknown command" only (issue 27)."""
+    undefined = ("Open of file /p/isopackplugin.so failed: /p/isopackplugin.so: undefined symbol: "
+                 "_ZNK9LAMMPS_NS8Variable8get_nameEi")
+    message, _ = failing_launcher(tmp_path, monkeypatch, "", f"LAMMPS (4 Feb 2025)\n{undefined}\nLoaded 0 plugins from "
+                                  "/p\nERROR: Unknown command: check_variables assemble.lmp x (src/input.cpp:314)\n")
+    assert "Unknown command: check_variables" in message
+    assert f"; the IsoPack plugin is not loaded into this LAMMPS: LAMMPS_PLUGIN_PATH must name" in message
+    assert f"(LAMMPS said: {undefined})" in message
+    other, _ = failing_launcher(tmp_path, monkeypatch, "", "ERROR: Unknown command: velocityy all (src/input.cpp:314)\n")
+    assert "plugin is not loaded" not in other
+
+
+def test_the_decks_are_copied_once_per_content(tmp_path):
+    """One logs/decks-<time> copy piled up per invocation (issue 27)."""
+    first = launch.snapshot_decks(str(tmp_path))
+    assert launch.snapshot_decks(str(tmp_path)) == first
+    assert sorted(os.listdir(tmp_path / "logs")) == [os.path.basename(first)]
+    assert sorted(os.listdir(first)) == sorted(name for name in os.listdir(launch.deck_dir())
+                                               if name.endswith((".lmp", ".tsv")))
+
+
 def test_a_silent_failure_shows_the_last_screen_lines(tmp_path, monkeypatch):
     message, _ = failing_launcher(tmp_path, monkeypatch, "", "launcher: no such host\n")
     assert "exit status 1; its last output: launcher: no such host" in message
