@@ -35,7 +35,7 @@ struct Name {
   const char *name;    // contact_<name> in lammps-inputs/contact_outputs.lmp, the dump's column name
 };
 
-inline constexpr Name NAMES[COUNT] = {{ID1 + 1, "id1"}, {ID2 + 1, "id2"}, {N + 1, "N"},     {NV + 1, "Nv"},
+inline constexpr Name NAMES[COUNT] = {{ID1 + 1, "batom1"}, {ID2 + 1, "batom2"}, {N + 1, "N"},     {NV + 1, "Nv"},
                                       {TX + 1, "Tx"},   {TY + 1, "Ty"},   {TZ + 1, "Tz"},   {RATIO + 1, "ratio"},
                                       {H + 1, "h"},     {NX + 1, "nx"},   {NY + 1, "ny"},   {NZ + 1, "nz"},
                                       {SLIDING + 1, "sliding"}};

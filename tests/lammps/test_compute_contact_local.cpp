@@ -129,7 +129,7 @@ TEST(ComputeContactLocal, DumpLocalWritesEveryContact)
   s.commands("compute cl all contact/local\n"
              "dump d all local 1 " + path + " c_cl[1] c_cl[2] c_cl[3] c_cl[4] c_cl[5] c_cl[6] c_cl[7] c_cl[8] "
              "c_cl[9] c_cl[10] c_cl[11] c_cl[12] c_cl[13]\n"
-             "dump_modify d colname 1 id1 colname 2 id2 colname 3 N colname 4 Nv colname 5 Tx colname 6 Ty "
+             "dump_modify d colname 1 batom1 colname 2 batom2 colname 3 N colname 4 Nv colname 5 Tx colname 6 Ty "
              "colname 7 Tz colname 8 ratio colname 9 h colname 10 nx colname 11 ny colname 12 nz colname 13 sliding\n"
              "run 0 post no\nundump d");
   if (s.lmp->comm->me != 0) return;
@@ -145,7 +145,7 @@ TEST(ComputeContactLocal, DumpLocalWritesEveryContact)
       ++entries;
     }
   }
-  EXPECT_EQ(header, "ITEM: ENTRIES id1 id2 N Nv Tx Ty Tz ratio h nx ny nz sliding");
+  EXPECT_EQ(header, "ITEM: ENTRIES batom1 batom2 N Nv Tx Ty Tz ratio h nx ny nz sliding");
   EXPECT_EQ(entries, 648);
 }
 

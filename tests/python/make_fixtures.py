@@ -142,7 +142,7 @@ def write_contacts(path, contacts, side, timestep):
     with open(path, "w") as out:
         out.write(f"ITEM: TIMESTEP\n{timestep}\nITEM: NUMBER OF ENTRIES\n{len(h)}\nITEM: BOX BOUNDS pp pp pp\n")
         out.write(f"0 {side * DIAMETER:.16e}\n" * 3)
-        out.write("ITEM: ENTRIES id1 id2 N Nv Tx Ty Tz ratio h nx ny nz sliding\n")
+        out.write("ITEM: ENTRIES batom1 batom2 N Nv Tx Ty Tz ratio h nx ny nz sliding\n")
         for k in range(len(h)):
             t = tangential[k]
             out.write(f"{pairs[k, 0] + 1} {pairs[k, 1] + 1} {normal_force[k]:.12e} 0 {t[0]:.8e} {t[1]:.8e} "

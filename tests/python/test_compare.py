@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-only
 """isopack-analysis compare: a shift of the means beyond their standard errors is found, sampling noise is
 not, the scale runs bound what counts as immaterial, and ΔΦ over the cycle is last minus assembled."""
+import json
 import os
 
 import numpy as np
@@ -68,6 +69,41 @@ def test_the_paired_test_finds_a_shift_the_sample_noise_hides(tmp_path):
     line = [l for l in compare.summary_lines("shift", compare.compare(reference, shifted, paired=True), 1.0, True)
             if l.startswith("| A | phi |")][0]
     assert line.split("|")[4] == f" 3 ({3 * compare.chance(5, True):.1f}) "
+
+
+def write_seeds(run_dir, seeds):
+    """A run record (run.json) naming the seed of each job A-s, as the drivers write it."""
+    jobs = {f"A-{s}": {"protocol": "A", "n": 100, "seed": seed} for s, seed in seeds.items()}
+    with open(os.path.join(run_dir, "run.json"), "w") as handle:
+        json.dump({"format": 1, "jobs": jobs}, handle)
+
+
+def test_the_pairing_is_paired_when_the_run_records_give_the_same_seeds(tmp_path, capsys):
+    """auto: paired when both run.json give every common job the same seed; unpaired, saying why, when a seed
+    differs or a run has no record; --pairing decides. The shift of the paired test above is found only
+    by the paired test."""
+    jitter = np.array([1.0, -2.0, 0.5, 1.5, -1.0]) * 1e-6
+    reference = write_run(tmp_path / "ref", phi_reference)
+    shifted = write_run(tmp_path / "shift", lambda k, s: phi_reference(k, s) + 1e-4 + jitter[s - 1])
+    assert compare.pairing(reference, shifted) == (False, f"{reference} has no run.json to show its seeds "
+                                                           "(--pairing paired if its samples are pairs)")
+    seeds = {s: 1000 + s for s in range(1, 6)}
+    write_seeds(reference, seeds)
+    write_seeds(shifted, {**seeds, 3: 7})
+    assert compare.pairing(reference, shifted) == (False, "seeds differ (A-3)")
+    write_seeds(shifted, seeds)
+    assert compare.pairing(reference, shifted) == (True, "the 5 jobs both hold have the same seeds in both run.json")
+    assert compare.pairing(reference, shifted, "unpaired") == (False, "--pairing unpaired")
+
+    def beyond(argv):
+        assert compare.main(argv) == 0
+        out = capsys.readouterr().out
+        line = [l for l in out.splitlines() if l.startswith("| A | phi |")][0]
+        return out.splitlines()[0], int(line.split("|")[4].split()[0])
+    first, paired_count = beyond([reference, shifted])
+    assert first.startswith("pairing: paired: mean of RUN - REF") and paired_count == 3
+    first, unpaired_count = beyond([reference, shifted, "--pairing", "unpaired"])
+    assert first.startswith("pairing: unpaired: difference of the means") and unpaired_count == 0
 
 
 def test_the_scale_runs_bound_the_acceptable_difference(tmp_path):

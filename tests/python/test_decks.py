@@ -46,7 +46,7 @@ def contacts_dump(path):
     with open(path) as handle:
         lines = handle.read().splitlines()
     assert lines[0] == "ITEM: TIMESTEP" and lines[2] == "ITEM: NUMBER OF ENTRIES"
-    assert lines[8] == "ITEM: ENTRIES id1 id2 N Nv Tx Ty Tz ratio h nx ny nz sliding"
+    assert lines[8] == "ITEM: ENTRIES batom1 batom2 N Nv Tx Ty Tz ratio h nx ny nz sliding"
     rows = np.array([[float(x) for x in line.split()] for line in lines[9:]])
     assert rows.shape == (int(lines[3]), 13)
     return rows

@@ -12,7 +12,7 @@ import pytest
 from matplotlib.figure import Figure
 
 from isopack_analysis.cli.report import main as report_main
-from isopack_analysis.io.readers import read_summary, read_summary_rows
+from isopack_analysis.io.readers import read_dump, read_summary, read_summary_rows
 from isopack_analysis.io.state import load_state
 from isopack_analysis.measure.analyse import analyse_runs
 from isopack_analysis.report.figures import FIGURES, fig01_phi
@@ -32,6 +32,22 @@ def test_a_state_loads_as_arrays(fixture_run):
     grains, contacts = load_state(fixture_run, state)
     assert grains.positions.shape == (grains.count, 3) and contacts.tangential.shape == (contacts.count, 3)
     assert isinstance(contacts.normal_force, np.ndarray) and contacts.i.max() < grains.count
+
+
+def test_a_contact_dump_written_before_the_ovito_names_reads_the_same(fixture_run, tmp_path):
+    """The atom IDs of the contact dumps were id1 id2 before batom1 batom2 (the names OVITO maps to a
+    bond by itself, doc/data-formats.md): an older file reads under the new names, to the same numbers."""
+    state = read_summary(fixture_run)["state"].iloc[0]
+    current = os.path.join(fixture_run, "states", state + ".contacts")
+    with open(current) as handle:
+        text = handle.read()
+    assert "ITEM: ENTRIES batom1 batom2 N " in text
+    legacy = tmp_path / "legacy.contacts"
+    legacy.write_text(text.replace("ITEM: ENTRIES batom1 batom2 ", "ITEM: ENTRIES id1 id2 "))
+    old, new = read_dump(str(legacy)), read_dump(current)
+    assert list(old.columns) == list(new.columns) and list(new.columns)[:2] == ["batom1", "batom2"]
+    for name in new.columns:
+        np.testing.assert_array_equal(old.column(name), new.column(name))
 
 
 def test_a_figure_function_returns_its_figure_and_writes_nothing(fixture_run, tmp_path, monkeypatch):

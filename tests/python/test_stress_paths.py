@@ -231,6 +231,20 @@ def test_directory_with_only_paths_gets_a_report(run, tmp_path, capsys):
     assert "### Triaxial compression" in printed and "last 0.50" in printed
 
 
+def test_path_figures_in_a_journals_column_width(run, tmp_path, capsys):
+    """path-report --width column: every path figure 3.375 in wide (337 px at 100 dpi), as report's; report
+    --width passes it to the paths' figures too; a width that is no width is refused by name."""
+    import matplotlib.image
+    assert path_report.main([run, "--out", str(tmp_path / "cmd"), "--width", "column"]) == 0
+    assert analysis_main([run, "--out", str(tmp_path / "report"), "--width", "3.375"]) == 0
+    for out in ("cmd", "report"):
+        for stem in path_tables.FIGURE_STEMS.values():
+            assert matplotlib.image.imread(str(tmp_path / out / "figures" / f"{stem}.png")).shape[1] == 337
+    with pytest.raises(SystemExit):
+        path_report.main([run, "--out", str(tmp_path / "bad"), "--width", "0.1"])
+    assert "--width expects column, page, drawn or a width in inches from 1 to 20, got '0.1'" in capsys.readouterr().err
+
+
 def test_run_with_summary_and_paths_gets_both(tmp_path, fixture_run):
     import shutil
     run_dir = tmp_path / "run"
@@ -272,7 +286,7 @@ def write_two_grains(run_dir, state, tilt=None):
         grains.append(f"{k + 1} 1 {RADIUS!r} {MASS!r} {x!r} 1.5e-3 2.5e-3 " + " ".join(map(repr, VELOCITIES[k]))
                       + " 0 0 0")
     contacts = ["ITEM: TIMESTEP", "0", "ITEM: NUMBER OF ENTRIES", "1"] + box_lines(tilt) + [
-        "ITEM: ENTRIES id1 id2 N Nv Tx Ty Tz ratio h nx ny nz sliding",
+        "ITEM: ENTRIES batom1 batom2 N Nv Tx Ty Tz ratio h nx ny nz sliding",
         f"1 2 {NORMAL!r} {VISCOUS!r} " + " ".join(map(repr, TANGENTIAL)) + f" 0.18 {OVERLAP!r} 1 0 0 0"]
     (states / f"{state}.grains").write_text("\n".join(grains) + "\n")
     (states / f"{state}.contacts").write_text("\n".join(contacts) + "\n")

@@ -27,9 +27,9 @@ from .. import AnalysisError
 from . import deckvars
 from .jobs import cycle_pressures
 from .paths import deck_dir, git_commit, root_dir
+from ..io.readers import RUN_RECORD as RECORD, read_run_record
 from ..io.summary import SUMMARY_COLUMNS, read_rows
 
-RECORD = "run.json"
 FORMAT = 1
 OUTPUT_ONLY = {"thermo_every"}       # variables that change no result
 PER_SAMPLE = {"dense"}               # a restart of the same sample: compared per job only
@@ -41,15 +41,7 @@ def record_path(run_dir):
 
 
 def load(run_dir):
-    path = record_path(run_dir)
-    if not os.path.exists(path):
-        return None
-    try:
-        with open(path) as handle:
-            return json.load(handle)
-    except ValueError as error:
-        raise AnalysisError(f"{path}: not a whole run record ({error}); it is what lets a driver resume this "
-                            "directory: restore it, or start afresh in another --out") from None
+    return read_run_record(run_dir)
 
 
 # ---------------------------------------------------------------- what a job is

@@ -7,7 +7,7 @@ import sys
 
 from .. import AnalysisError
 from ..measure.analyse import analyse_runs
-from ..report.figure_style import figure_width
+from ..report.figure_style import WIDTH_HELP, width_argument
 from ..report.figures import FIGURES, save_figures
 from ..report.report import write_paths_report, write_report
 from ..report.path_report import paths_analysis
@@ -24,26 +24,17 @@ def parse(argv):
     parser.add_argument("--out", help="output directory (pools all runs given)")
     parser.add_argument("--only", nargs="+", choices=sorted(FIGURES), metavar="FIGURE",
                         help="make only these figures (choices: %(choices)s)")
-    parser.add_argument("--width", type=width_argument, default=None, metavar="WIDTH",
-                        help="figure width: column (3.375 in, a journal's column), page (7 in), or inches "
-                        "(default: as drawn, 6.4 in for most)")
+    parser.add_argument("--width", type=width_argument, default=None, metavar="WIDTH", help=WIDTH_HELP)
     parser.add_argument("--seed", type=int, default=1, help="seed of the rattler pushing directions")
     parser.add_argument("--window", type=float, default=DEFAULT_WINDOW,
                         help="stress paths' critical state: the last WINDOW of the strain range (default %(default).3f)")
     return parser.parse_args(argv)
 
 
-def width_argument(text):
-    try:
-        return figure_width(text)
-    except ValueError as error:
-        raise argparse.ArgumentTypeError(str(error)) from None
-
-
 def run(run_dirs, out_dir, figures=None, seed=1, window=DEFAULT_WINDOW, width=None):
     """Analyse `run_dirs` pooled into `out_dir`; returns the path of report.md. The stress paths of the runs
     with a paths.tsv get their section; a run with paths.tsv and no summary.tsv has only that."""
-    paths_section = paths_analysis(run_dirs, out_dir, window)
+    paths_section = paths_analysis(run_dirs, out_dir, window, width)
     isotropic = [run_dir for run_dir in run_dirs if not paths_only(run_dir)]
     if not isotropic:
         return write_paths_report(out_dir, run_dirs, paths_section)

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-only
 """Readers for what a run writes (doc/data-formats.md): summary.tsv (as a pandas DataFrame, or as dicts for
-the package's own loops) and LAMMPS text dumps."""
+the package's own loops), LAMMPS text dumps, and the run record run.json (campaign/runrecord.py)."""
 import csv
+import json
 import os
 from dataclasses import dataclass
 
@@ -13,7 +14,10 @@ from . import statefiles
 SUMMARY_REQUIRED = ["series", "sample", "leg", "P", "state", "E", "nu"]
 SUMMARY_TEXT_COLUMNS = {"series", "leg", "state"}
 GRAIN_REQUIRED = ["id", "radius", "x", "y", "z"]
-CONTACT_REQUIRED = ["id1", "id2", "N", "Tx", "Ty", "Tz", "h"]
+RUN_RECORD = "run.json"
+CONTACT_REQUIRED = ["batom1", "batom2", "N", "Tx", "Ty", "Tz", "h"]
+# The contact dumps' atom IDs were id1 id2 before they took the names OVITO maps to a bond by itself.
+LEGACY_CONTACT_NAMES = {"id1": "batom1", "id2": "batom2"}
 
 
 @dataclass
@@ -135,6 +139,8 @@ def _parse_snapshot(path, lines, tilted=False):
             k += 4
         elif key.startswith("ATOMS") or key.startswith("ENTRIES"):
             names = key.split()[1:]
+            if key.startswith("ENTRIES"):
+                names = [LEGACY_CONTACT_NAMES.get(name, name) for name in names]
             count = items.get("count")
             if count is None:
                 raise AnalysisError(f"{path}: no 'ITEM: NUMBER OF ...' before the data")
@@ -186,6 +192,31 @@ def _table(path, names, body):
     if data.ndim != 2 or data.shape[1] != len(names):
         raise AnalysisError(f"{path}: rows have {data.shape[-1]} fields, header names {len(names)}")
     return {name: data[:, k] for k, name in enumerate(names)}
+
+
+def read_run_record(run_dir):
+    """RUN/run.json as a dict (None when the directory has none: a reference dataset, decks run by hand)."""
+    path = os.path.join(run_dir, RUN_RECORD)
+    if not os.path.exists(path):
+        return None
+    try:
+        with open(path) as handle:
+            return json.load(handle)
+    except ValueError as error:
+        raise AnalysisError(f"{path}: not a whole run record ({error}); it is what lets a driver resume this "
+                            "directory: restore it, or start afresh in another --out") from None
+
+
+def job_seeds(run_dir):
+    """{(series, sample): seed} of the jobs RUN/run.json records, or None without a run record."""
+    record = read_run_record(run_dir)
+    if record is None:
+        return None
+    seeds = {}
+    for name, job in record.get("jobs", {}).items():
+        series, _, sample = name.rpartition("-")
+        seeds[(series, int(sample))] = job.get("seed")
+    return seeds
 
 
 def state_paths(run_dir, state):

@@ -51,13 +51,13 @@ class Grains:
 
 @dataclass
 class Contacts:
-    i: np.ndarray                # indices into Grains arrays (id1)
-    j: np.ndarray                # (id2)
+    i: np.ndarray                # indices into Grains arrays (batom1)
+    j: np.ndarray                # (batom2)
     normal_force: np.ndarray     # N, elastic
     viscous_force: np.ndarray    # N_v, signed along n (zeros when not written)
-    tangential: np.ndarray       # T on id1, shape (m, 3)
+    tangential: np.ndarray       # T on batom1, shape (m, 3)
     overlap: np.ndarray          # h
-    normal: np.ndarray = None    # n, unit vector from id2 to id1, shape (m, 3) (None when not written)
+    normal: np.ndarray = None    # n, unit vector from batom2 to batom1, shape (m, 3) (None when not written)
 
     @property
     def count(self):
@@ -93,8 +93,8 @@ def grains_from_snapshot(snapshot):
 def contacts_from_snapshot(snapshot, grains):
     index = _index_of_ids(snapshot, grains)
     count = len(snapshot)
-    i = index(snapshot.column("id1"))
-    j = index(snapshot.column("id2"))
+    i = index(snapshot.column("batom1"))
+    j = index(snapshot.column("batom2"))
     viscous = snapshot.columns.get("Nv", np.zeros(count))
     tangential = np.column_stack([snapshot.column(c) for c in ("Tx", "Ty", "Tz")]).reshape(count, 3)
     normal = None

@@ -51,7 +51,7 @@ def fabric_of_contacts(normals, normal_forces):
 
 
 def contact_normals(grains, contacts):
-    """n from id2 to id1: the dump's nx ny nz when it has them, else from the positions (minimum image)."""
+    """n from batom2 to batom1: the dump's nx ny nz when it has them, else from the positions (minimum image)."""
     if contacts.normal is not None:
         return contacts.normal
     branch = grains.minimum_image(grains.positions[contacts.i] - grains.positions[contacts.j])

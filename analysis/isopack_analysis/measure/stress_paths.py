@@ -241,7 +241,7 @@ def series_friction_angles(curves, window=DEFAULT_WINDOW):
 # ---------------------------------------------------------------- recomputation from the dumps
 
 def load_path_state(run_dir, state):
-    """Grains, contacts and contact normals n (from id2 to id1) of one recorded state; the box may be
+    """Grains, contacts and contact normals n (from batom2 to batom1) of one recorded state; the box may be
     tilted (a sheared cell)."""
     grains_path, contacts_path = state_paths(run_dir, state)
     grain_dump = read_dump(grains_path, GRAIN_REQUIRED + ["mass", "vx", "vy", "vz"], tilted=True)
@@ -257,7 +257,7 @@ def load_path_state(run_dir, state):
 def stress_tensor(grains, contacts, normals):
     """sigma = (sum_grains m v (x) v + sum_contacts r (x) F)/V, compression positive as LAMMPS's pressure
     tensor: r = x_1 - x_2 = n (R_1 + R_2 - h) (exact for spheres, whatever the box and its tilt), F the
-    force on id1, (N + N_v) n + T; V = Lx Ly Lz (a tilt keeps the volume). sigma_ab = sum r_a F_b, as
+    force on batom1, (N + N_v) n + T; V = Lx Ly Lz (a tilt keeps the volume). sigma_ab = sum r_a F_b, as
     LAMMPS's virial tallies it (xy = r_x F_y)."""
     distance = grains.radii[contacts.i] + grains.radii[contacts.j] - contacts.overlap
     branch = normals * distance[:, None]

@@ -15,11 +15,13 @@ when no larger than the largest |difference| of a scale run at that state. A sch
 differences are both (issue 13). With many states some exceed 2 standard errors by chance: for a normal
 variable 4.55 % of them, the summary's expectation next to the count.
 
-With --paired the samples of the same number are pairs (the same seeds, so the same initial gas): the
+Paired samples (the same seed, so the same initial gas, in REF and RUN) are compared as pairs: the
 difference is the mean over the samples of RUN - REF, its standard error sd(RUN - REF)/sqrt(n), which
 the correlation of the pairs makes far smaller than the combined one. The threshold stays 2 standard
 errors, and the chance of passing it without a real difference is then Student's, P(|t| > 2) with n - 1
-degrees of freedom (18 % for 3 samples, 12 % for 5), which the summary's expectation uses.
+degrees of freedom (18 % for 3 samples, 12 % for 5), which the summary's expectation uses. By default
+(--pairing auto) the samples are pairs when both run records (run.json) give every job both hold the
+same seed, and the output says which test it used and why; --pairing paired or unpaired decides.
 
 With --contacts, one state of one sample contact by contact (a step without rearrangement, where the
 same contacts carry the force): the force-carrying contacts (N above tol_force P a², P the state's
@@ -36,7 +38,7 @@ from scipy import stats
 
 from ..measure.cycles import sample_average
 from .landmarks import complete_cycles
-from ..io.readers import read_dump, read_summary_rows, state_paths
+from ..io.readers import job_seeds, read_dump, read_summary_rows, state_paths
 from ..io.summary import STEM
 from .formatting import DIFFERENCE_DIGITS as DIGITS
 
@@ -114,6 +116,22 @@ def compare(reference, run, scales=(), paired=False):
     return rows
 
 
+def pairing(reference_dir, run_dir, asked="auto"):
+    """(paired, why): whether the samples of REF and RUN are compared as pairs, and the reason in words."""
+    if asked != "auto":
+        return asked == "paired", f"--pairing {asked}"
+    seeds = {path: job_seeds(path) for path in (reference_dir, run_dir)}
+    missing = [path for path, found in seeds.items() if found is None]
+    if missing:
+        return False, f"{missing[0]} has no run.json to show its seeds (--pairing paired if its samples are pairs)"
+    common = sorted(set(seeds[reference_dir]) & set(seeds[run_dir]))
+    differ = [f"{series}-{sample}" for series, sample in common
+              if seeds[reference_dir][(series, sample)] != seeds[run_dir][(series, sample)]]
+    if not common or differ:
+        return False, f"seeds differ ({', '.join(differ)})" if differ else "no job in both run records"
+    return True, f"the {len(common)} jobs both hold have the same seeds in both run.json"
+
+
 def steps_ratio(reference, run):
     """Total steps of RUN over those of REF, over the states and samples both ran (a cycle started from
     REF's assembled states has that state with 0 steps: it is left out)."""
@@ -156,6 +174,12 @@ def summary_lines(name, rows, ratio, paired=False):
     return lines
 
 
+def pairing_line(paired, why):
+    test = ("paired: mean of RUN - REF over the samples, SE sd(RUN - REF)/sqrt(n)" if paired else
+            "unpaired: difference of the means, SE sqrt(sd_ref^2/n + sd_run^2/n)")
+    return f"pairing: {test} ({why}); 'beyond 2 SE' counts differences beyond 2 of these SE"
+
+
 def state_lines(rows):
     lines = ["| series | state | quantity | n | diff | combined SE | scale | noise | within scale |",
              "|---|---|---|---|---|---|---|---|---|"]
@@ -170,9 +194,9 @@ def state_lines(rows):
 
 def read_contacts(run_dir, state):
     """{(smaller id, larger id): (N, T vector, sliding)} of a state's contacts."""
-    dump = read_dump(state_paths(run_dir, state)[1], ("id1", "id2", "N", "Tx", "Ty", "Tz", "sliding"))
+    dump = read_dump(state_paths(run_dir, state)[1], ("batom1", "batom2", "N", "Tx", "Ty", "Tz", "sliding"))
     column = dump.column
-    ids = np.sort(np.column_stack([column("id1"), column("id2")]).astype(int), axis=1)
+    ids = np.sort(np.column_stack([column("batom1"), column("batom2")]).astype(int), axis=1)
     tangential = np.column_stack([column("Tx"), column("Ty"), column("Tz")])
     return {tuple(pair): (n, t, s) for pair, n, t, s in zip(ids, column("N"), tangential, column("sliding"))}
 
@@ -218,8 +242,12 @@ def parse(argv):
     parser.add_argument("--series", nargs="*", help="only these series")
     parser.add_argument("--states", action="store_true", help="also every state's row")
     parser.add_argument("--contacts", metavar="STATE", help="compare this state contact by contact instead")
-    parser.add_argument("--paired", action="store_true", help="samples of the same number are pairs: the "
-                        "standard error of the mean difference, Student's chance of passing 2 of them")
+    parser.add_argument("--pairing", choices=("auto", "paired", "unpaired"), default="auto",
+                        help="paired: the samples of the same number are pairs (the standard error of the mean "
+                        "difference, Student's chance of passing 2 of them); auto (default): paired when both "
+                        "run.json give the jobs the same seeds")
+    parser.add_argument("--paired", dest="pairing", action="store_const", const="paired",
+                        help="the same as --pairing paired")
     return parser.parse_args(argv)
 
 
@@ -235,12 +263,16 @@ def main(argv=None):
     reference = values_by_state(args.reference, args.series)
     scales = [values_by_state(path, args.series) for path in args.scale]
     for path, scale in zip(args.scale, scales):
-        print("\n".join(summary_lines(f"scale {path}", compare(reference, scale, paired=args.paired),
-                                     steps_ratio(reference, scale), args.paired)) + "\n")
+        paired, why = pairing(args.reference, path, args.pairing)
+        print(pairing_line(paired, why))
+        print("\n".join(summary_lines(f"scale {path}", compare(reference, scale, paired=paired),
+                                     steps_ratio(reference, scale), paired)) + "\n")
     for path in args.runs:
+        paired, why = pairing(args.reference, path, args.pairing)
         run = values_by_state(path, args.series)
-        rows = compare(reference, run, scales, args.paired)
-        print("\n".join(summary_lines(path, rows, steps_ratio(reference, run), args.paired)) + "\n")
+        rows = compare(reference, run, scales, paired)
+        print(pairing_line(paired, why))
+        print("\n".join(summary_lines(path, rows, steps_ratio(reference, run), paired)) + "\n")
         if args.states:
             print("\n".join(state_lines(rows)) + "\n")
     return 0

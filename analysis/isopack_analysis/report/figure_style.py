@@ -2,6 +2,7 @@
 """What paper II's figures and the stress paths' share: colours and markers per series, the pressure axis
 with kappa^-1 on top, the cycle's curves and Table I's markers, stacked panels, and saving with fixed
 margins as PNG and PDF."""
+import argparse
 import os
 
 import matplotlib.pyplot as plt
@@ -71,6 +72,17 @@ def figure_width(text):
     if not 1.0 <= width <= 20.0:
         raise ValueError(f"--width expects {', '.join(WIDTHS)} or a width in inches from 1 to 20, got '{text}'")
     return width
+
+
+def width_argument(text):
+    """figure_width as an argparse type, for the --width of report and path-report."""
+    try:
+        return figure_width(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+
+
+WIDTH_HELP = "figure width: column (3.375 in, a journal's column), page (7 in), or inches (default: as drawn)"
 
 
 def save(fig, out_dir, stem, width=None):

@@ -86,8 +86,9 @@ def oedometric_figure(curves):
 FIGURE_MAKERS = {"triaxial": triaxial_figure, "shear": shear_figure, "oedometric": oedometric_figure}
 
 
-def save_path_figures(curves, figure_dir):
-    """Every path's figure that the curves have, saved (PNG, PDF) into figure_dir: stem -> paths."""
+def save_path_figures(curves, figure_dir, width=None):
+    """Every path's figure that the curves have, saved (PNG, PDF) into figure_dir, `width` inches wide
+    (None: as drawn): stem -> paths."""
     os.makedirs(figure_dir, exist_ok=True)
-    return {FIGURE_STEMS[path]: save(make(curves), figure_dir, FIGURE_STEMS[path])
+    return {FIGURE_STEMS[path]: save(make(curves), figure_dir, FIGURE_STEMS[path], width)
             for path, make in FIGURE_MAKERS.items() if groups(curves, path)}
