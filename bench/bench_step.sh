@@ -9,9 +9,10 @@
 # repeats, and the ratios to ours.
 #   bench/bench_step.sh [steps=4000] [repeats=3]
 # Environment: BENCH_STACKS (default "mindlin granular history"); BENCH_SCALING=1 also times ours on
-# the state replicated 2 x 2 x 2 (32 000 beads, BENCH_SCALING_STEPS=1000 steps) on 1 and 2 ranks and
-# prints the efficiency (on a machine whose cores are busy elsewhere, 2 ranks busy-wait: see
-# bench/README.md); BENCH_WORK (default $ISOPACK_BUILD_DIR/bench-step); LAMMPS_PLUGIN_PATH as usual
+# the state replicated R x R x R for each R of BENCH_SCALING_REPLICAS (default 2: 32 000 beads; "2 4"
+# adds 256 000) on 1 and 2 ranks, BENCH_SCALING_STEPS=1000 steps at 32 000 beads and as many
+# atom-steps at larger sizes (at least 200 steps), and prints the efficiency and the cost per step
+# (on a machine whose cores are busy elsewhere, 2 ranks busy-wait: see bench/README.md); BENCH_WORK (default $ISOPACK_BUILD_DIR/bench-step); LAMMPS_PLUGIN_PATH as usual
 # (default: the work tree's build, ./isopack env).
 set -euo pipefail
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -48,7 +49,10 @@ echo "LAMMPS $("$ISOPACK_LMP" -h | sed -n 's/^Large-scale .* Simulator - //p' | 
 for repeat in $(seq 1 "$REPEATS"); do
   for stack in ${BENCH_STACKS:-mindlin granular history}; do run "$stack" 1 1 "$STEPS" "$repeat"; done
   if [ "${BENCH_SCALING:-0}" = 1 ]; then
-    for ranks in 1 2; do run mindlin "$ranks" 2 "${BENCH_SCALING_STEPS:-1000}" "$repeat"; done
+    for copies in ${BENCH_SCALING_REPLICAS:-2}; do
+      steps=$(( ${BENCH_SCALING_STEPS:-1000} * 8 / (copies * copies * copies) ))
+      for ranks in 1 2; do run mindlin "$ranks" "$copies" $(( steps > 200 ? steps : 200 )) "$repeat"; done
+    done
   fi
 done
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -83,9 +83,12 @@ def scaling(log_dir):
             continue
         t1 = min(run["loop"] for run in one)
         t2 = min(run["loop"] for run in two)
-        print(f"gran/hertz/mindlin + press/quasistatic, {atoms} atoms, {one[0]['steps']} steps (best of "
+        steps = one[0]["steps"]
+        print(f"gran/hertz/mindlin + press/quasistatic, {atoms} atoms, {steps} steps (best of "
               f"{len(one)}): 1 rank {t1:.2f} s, 2 ranks {t2:.2f} s; speed-up {t1 / t2:.2f}, "
-              f"efficiency {t1 / (2.0 * t2):.1%}")
+              f"efficiency {t1 / (2.0 * t2):.1%}; a step {1e3 * t1 / steps:.2f} ms on 1 rank, "
+              f"{1e3 * t2 / steps:.2f} ms on 2 ({1e9 * t1 / (steps * atoms):.0f} and "
+              f"{2e9 * t2 / (steps * atoms):.0f} ns per atom-step and rank)")
 
 
 if __name__ == "__main__":
