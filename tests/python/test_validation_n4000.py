@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""The committed paper-size datasets (validation/n4000, and validation/n4000-dt15 with the default time
-step; doc/validation.md): complete, small, and rendered by the analysis from themselves alone into
-Table I and the cycle landmarks."""
+"""The committed datasets of paper size and beyond (validation/n4000, validation/n4000-dt15 with the default
+time step, validation/n32000 at eight times the size; doc/validation.md): complete, small, and rendered
+by the analysis from themselves alone into Table I and the cycle landmarks."""
 import os
 
 import numpy as np
@@ -12,7 +12,7 @@ from isopack_analysis.io import readers
 from isopack_analysis.campaign.export import jobs_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-DATASETS = [os.path.join(ROOT, "validation", name) for name in ("n4000", "n4000-dt15")]
+DATASETS = [os.path.join(ROOT, "validation", name) for name in ("n4000", "n4000-dt15", "n32000")]
 BUDGET_BYTES = 40e6
 
 each_dataset = pytest.mark.parametrize("dataset", DATASETS, ids=os.path.basename)
@@ -25,7 +25,7 @@ def dataset_rows(dataset):
 @each_dataset
 def test_every_state_has_its_file_and_no_dump_is_kept(dataset):
     rows = dataset_rows(dataset)
-    assert rows, "validation/n4000/summary.tsv holds no state"
+    assert rows, f"{dataset}/summary.tsv holds no state"
     names = set(os.listdir(os.path.join(dataset, "states")))
     assert {row["state"] + ".npz" for row in rows} == names
     size = sum(os.path.getsize(os.path.join(dataset, "states", name)) for name in names)
