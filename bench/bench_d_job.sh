@@ -6,12 +6,14 @@
 # commit 6aa76a5), and whether every state is the same to the digits summary.tsv keeps: the check that
 # the step's changes since then changed no rounding that matters on a whole job.
 #   bench/bench_d_job.sh [WORK=$ISOPACK_BUILD_DIR/bench-d-job]
-# Takes 7-25 minutes on one idle core. A WORK that holds a finished job is only compared again.
+# Takes 7-25 minutes on one idle core. The default WORK is made afresh each time; a WORK given is
+# continued as the driver resumes a run directory (a finished job is only compared again).
 set -euo pipefail
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 ROOT=$(cd "$HERE/.." && pwd)
 export ISOPACK_BUILD_DIR=${ISOPACK_BUILD_DIR:-$ROOT/build}
 WORK=${1:-$ISOPACK_BUILD_DIR/bench-d-job}
+[ -z "${1:-}" ] && rm -rf "$WORK"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 "$ROOT/isopack" study --n 4000 --series D --samples 1 --jobs 1 --ranks 1 --quiet --out "$WORK"
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -12,7 +12,8 @@
 # the state replicated R x R x R for each R of BENCH_SCALING_REPLICAS (default 2: 32 000 beads; "2 4"
 # adds 256 000) on 1 and 2 ranks, BENCH_SCALING_STEPS=1000 steps at 32 000 beads and as many
 # atom-steps at larger sizes (at least 200 steps), and prints the efficiency and the cost per step
-# (on a machine whose cores are busy elsewhere, 2 ranks busy-wait: see bench/README.md); BENCH_WORK (default $ISOPACK_BUILD_DIR/bench-step); LAMMPS_PLUGIN_PATH as usual
+# (on a machine whose cores are busy elsewhere, 2 ranks busy-wait: see bench/README.md); BENCH_D_JOB=1
+# then runs a whole 4000-bead D job beside the committed one (bench/bench_d_job.sh, 7-25 minutes); BENCH_WORK (default $ISOPACK_BUILD_DIR/bench-step); LAMMPS_PLUGIN_PATH as usual
 # (default: the work tree's build, ./isopack env).
 set -euo pipefail
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -58,4 +59,5 @@ done
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 "$PYTHON" "$HERE/step/bench_step.py" table "$WORK/logs"
 [ "${BENCH_SCALING:-0}" = 1 ] && "$PYTHON" "$HERE/step/bench_step.py" scaling "$WORK/logs"
+[ "${BENCH_D_JOB:-0}" = 1 ] && "$HERE/bench_d_job.sh"
 exit 0

@@ -1,22 +1,39 @@
 # SPDX-License-Identifier: GPL-2.0-only
 """bench/bench_d_job.sh's table: a D-1 job's states beside a dataset's D-1, steps, wall time and whether
-each state is the same (every column summary.tsv keeps, but the wall time).
+each state is the same (every column summary.tsv keeps, but the wall time); where it is not, the
+difference of Φ and z* in units of the standard deviation of the dataset's D samples at that state (a
+changed rounding sends the chaotic trajectory elsewhere: harmless when that stays within the scatter
+of the samples).
 
   d_job.py RUN DATASET
 """
 import os
 import sys
 
+import numpy as np
+
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "analysis"))
 from isopack_analysis.io.readers import read_summary_rows    # noqa: E402
 
 JOB = ("D", 1)
 SHOWN = ("P", "phi", "zstar", "x0", "Z2")
+SCATTERED = ("phi", "zstar")
 NOT_COMPARED = {"wall_s"}
 
 
 def job_rows(directory):
     return {row["state"]: row for row in read_summary_rows(directory) if (row["series"], row["sample"]) == JOB}
+
+
+def sample_spread(directory):
+    """{(state index-leg, quantity): sd over the directory's samples of series D}."""
+    values = {}
+    for row in read_summary_rows(directory):
+        if row["series"] == JOB[0]:
+            key = row["state"].split("-", 2)[2]
+            for name in SCATTERED:
+                values.setdefault((key, name), []).append(row[name])
+    return {key: float(np.std(found, ddof=1)) for key, found in values.items() if len(found) > 1}
 
 
 def differing_columns(run, reference):
@@ -31,8 +48,11 @@ def main(run_dir, dataset):
         raise SystemExit(f"{run_dir}: no D-1 rows")
     atoms = 4000
     print(f"D-1, {atoms} beads: {run_dir} against {dataset}")
-    print("| state | " + " | ".join(SHOWN) + " | steps | steps there | wall (s) | wall there | same |")
-    print("|---" * (len(SHOWN) + 6) + "|")
+    spread = sample_spread(dataset)
+    print("| state | " + " | ".join(SHOWN) + " | steps | steps there | wall (s) | wall there | same | "
+          + " | ".join(f"d{name}/sd" for name in SCATTERED) + " |")
+    print("|---" * (len(SHOWN) + 6 + len(SCATTERED)) + "|")
+    scaled = []
     totals = [0, 0, 0.0, 0.0]
     differing = []
     for state, row in run.items():
@@ -41,9 +61,14 @@ def main(run_dir, dataset):
         if differ:
             differing.append((state, differ))
         values = " | ".join(f"{row[name]:.6g}" for name in SHOWN)
+        key = state.split("-", 2)[2]
+        ratios = [(row[name] - there[name]) / spread[(key, name)] if there and spread.get((key, name)) else
+                  float("nan") for name in SCATTERED]
+        scaled += [abs(r) for r in ratios if r == r]
         print(f"| {state} | {values} | {row['steps']:.0f} | {there['steps'] if there else float('nan'):.0f} | "
               f"{row['wall_s']:.1f} | {there['wall_s'] if there else float('nan'):.1f} | "
-              f"{'yes' if not differ else 'no: ' + ' '.join(differ)} |")
+              f"{'yes' if not differ else 'no: ' + ' '.join(differ[:4]) + (' ...' if len(differ) > 4 else '')} | "
+              + " | ".join(f"{r:+.2f}" for r in ratios) + " |")
         totals[0] += row["steps"]
         totals[2] += row["wall_s"]
         if there:
@@ -54,8 +79,11 @@ def main(run_dir, dataset):
           f"{1e9 * wall / (steps * atoms):.1f} ns of wall time per atom-step with the measurements "
           f"({1e9 * wall_there / (steps_there * atoms):.1f} there, on a loaded core); wall / wall there "
           f"{wall / wall_there:.2f}")
-    print(f"states the same in every column but the wall time: {len(run) - len(differing)} of {len(run)}"
-          + ("" if not differing else "; differing: " + ", ".join(f"{s} ({' '.join(d)})" for s, d in differing)))
+    print(f"states the same in every column but the wall time: {len(run) - len(differing)} of {len(run)}")
+    if scaled:
+        print(f"differences of {' and '.join(SCATTERED)} in sd of the dataset's D samples at the state: largest "
+              f"{max(scaled):.2f}, {sum(r > 2 for r in scaled)} of {len(scaled)} beyond 2 "
+              f"(about {0.0455 * len(scaled):.1f} expected for a normal variable)")
 
 
 if __name__ == "__main__":
