@@ -42,44 +42,36 @@ def differing_columns(run, reference):
             and not (run[name] == reference[name] or (run[name] != run[name] and reference[name] != reference[name]))]
 
 
-def main(run_dir, dataset):
+def main(run_dir, dataset, atoms=4000):
     run, reference = job_rows(run_dir), job_rows(dataset)
     if not run:
         raise SystemExit(f"{run_dir}: no D-1 rows")
-    atoms = 4000
-    print(f"D-1, {atoms} beads: {run_dir} against {dataset}")
     spread = sample_spread(dataset)
+    print(f"D-1, {atoms} beads: {run_dir} against {dataset}")
     print("| state | " + " | ".join(SHOWN) + " | steps | steps there | wall (s) | wall there | same | "
           + " | ".join(f"d{name}/sd" for name in SCATTERED) + " |")
     print("|---" * (len(SHOWN) + 6 + len(SCATTERED)) + "|")
-    scaled = []
-    totals = [0, 0, 0.0, 0.0]
-    differing = []
+    nan = float("nan")
+    scaled, same_states = [], 0
     for state, row in run.items():
         there = reference.get(state)
         differ = differing_columns(row, there) if there else ["(missing there)"]
-        if differ:
-            differing.append((state, differ))
-        values = " | ".join(f"{row[name]:.6g}" for name in SHOWN)
+        same_states += not differ
         key = state.split("-", 2)[2]
-        ratios = [(row[name] - there[name]) / spread[(key, name)] if there and spread.get((key, name)) else
-                  float("nan") for name in SCATTERED]
+        ratios = [(row[name] - there[name]) / spread[(key, name)] if there and spread.get((key, name)) else nan
+                  for name in SCATTERED]
         scaled += [abs(r) for r in ratios if r == r]
-        print(f"| {state} | {values} | {row['steps']:.0f} | {there['steps'] if there else float('nan'):.0f} | "
-              f"{row['wall_s']:.1f} | {there['wall_s'] if there else float('nan'):.1f} | "
-              f"{'yes' if not differ else 'no: ' + ' '.join(differ[:4]) + (' ...' if len(differ) > 4 else '')} | "
-              + " | ".join(f"{r:+.2f}" for r in ratios) + " |")
-        totals[0] += row["steps"]
-        totals[2] += row["wall_s"]
-        if there:
-            totals[1] += there["steps"]
-            totals[3] += there["wall_s"]
-    steps, steps_there, wall, wall_there = totals
+        verdict = "yes" if not differ else "no: " + " ".join(differ[:4]) + (" ..." if len(differ) > 4 else "")
+        print(f"| {state} | " + " | ".join(f"{row[name]:.6g}" for name in SHOWN)
+              + f" | {row['steps']:.0f} | {there['steps'] if there else nan:.0f} | {row['wall_s']:.1f} | "
+              f"{there['wall_s'] if there else nan:.1f} | {verdict} | " + " | ".join(f"{r:+.2f}" for r in ratios) + " |")
+    shared = [state for state in run if state in reference]
+    steps, wall = (sum(run[s][name] for s in run) for name in ("steps", "wall_s"))
+    steps_there, wall_there = (sum(reference[s][name] for s in shared) for name in ("steps", "wall_s"))
     print(f"whole job: {steps:.0f} steps ({steps_there:.0f} there), {wall:.0f} s ({wall_there:.0f} s there), "
           f"{1e9 * wall / (steps * atoms):.1f} ns of wall time per atom-step with the measurements "
-          f"({1e9 * wall_there / (steps_there * atoms):.1f} there, on a loaded core); wall / wall there "
-          f"{wall / wall_there:.2f}")
-    print(f"states the same in every column but the wall time: {len(run) - len(differing)} of {len(run)}")
+          f"({1e9 * wall_there / (steps_there * atoms):.1f} there); wall / wall there {wall / wall_there:.2f}")
+    print(f"states the same in every column but the wall time: {same_states} of {len(run)}")
     if scaled:
         print(f"differences of {' and '.join(SCATTERED)} in sd of the dataset's D samples at the state: largest "
               f"{max(scaled):.2f}, {sum(r > 2 for r in scaled)} of {len(scaled)} beyond 2 "

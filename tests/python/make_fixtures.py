@@ -84,7 +84,7 @@ def cycle_states(seed):
 
 
 def contacts_of(reduced, side, rng, friction):
-    """Contacts in SI units: id1 id2 N Nv T h n sliding, with synthetic T when friction is set."""
+    """Contacts in SI units: batom1 batom2 N Nv T h n sliding, with synthetic T when friction is set."""
     pairs, r, d = pairs_and_overlaps(reduced, side)
     h = (1.0 - d) * DIAMETER
     normal_force = PLANE_MODULUS * np.sqrt(DIAMETER) / 3.0 * h ** 1.5
