@@ -54,6 +54,7 @@ set(ISOPACK_PAIR_SOURCES
   src/pair_gran_hertz_mindlin_coefficients.cpp src/pair_gran_hertz_mindlin_near.cpp
   src/pair_gran_hertz_mindlin_scalar.cpp)
 set(ISOPACK_STYLE_SOURCES ${ISOPACK_PAIR_SOURCES}
+  src/fix_checkpoint.cpp
   src/check_variables.cpp src/state_files.cpp src/compute_contact_local.cpp src/compute_contact_fabric.cpp src/compute_packing.cpp
   src/compute_structure_factor.cpp src/force_carrying_contacts.cpp
   src/fix_press_quasistatic.cpp src/fix_press_quasistatic_measure.cpp src/fix_press_quasistatic_settings.cpp
@@ -141,6 +142,7 @@ add_executable(isopack_lammps_tests
   tests/lammps/test_check_variables.cpp tests/lammps/test_state_files.cpp tests/lammps/test_compute_contact_local.cpp
   tests/lammps/test_compute_contact_fabric.cpp tests/lammps/test_compute_packing.cpp tests/lammps/test_compute_structure_factor.cpp
   tests/lammps/test_fix_press_quasistatic.cpp tests/lammps/test_fix_relax_quasistatic.cpp
+  tests/lammps/test_fix_checkpoint.cpp
   tests/lammps/test_pair_gran_hertz_mindlin.cpp tests/lammps/test_plugin.cpp
   tests/lammps/reference_file.cpp tests/lammps/test_reference_data.cpp)
 target_include_directories(isopack_lammps_tests PRIVATE ${PROJECT_SOURCE_DIR}/src

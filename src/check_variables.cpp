@@ -6,6 +6,7 @@
 #include "check_variables.h"
 
 #include "deck_variables.h"
+#include "rank_zero.h"
 #include "lammps_compat.h"
 
 #include "comm.h"
@@ -43,9 +44,6 @@ void CheckVariables::command(int narg, char **arg)
       message = known ? isopack::variable_message(deck, *known, value) : isopack::unknown_message(deck, name, value, table);
     }
   }
-  int length = static_cast<int>(message.size());
-  MPI_Bcast(&length, 1, MPI_INT, 0, world);
-  message.resize(length);
-  MPI_Bcast(&message[0], length, MPI_CHAR, 0, world);
+  message = isopack::rank_zero_text(world, message);
   if (!message.empty()) error->all(FLERR, message);
 }

@@ -5,6 +5,7 @@
 
 #include "state_files.h"
 
+#include "rank_zero.h"
 #include "whole_files.h"
 
 #include "comm.h"
@@ -12,6 +13,7 @@
 #include "input.h"
 #include "memory.h"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -23,8 +25,9 @@ using namespace LAMMPS_NS;
 namespace {
 
 const char *const USAGE = "expected 'state_files commit STEM ROW [fields N] [append TABLE HEADER]', "
-                          "'state_files check STEM VARIABLE [fields N] [files yes|no]', 'state_files verify FILE' or "
-                          "'state_files field FILE NAME VARIABLE columns HEADER [missing VALUE]'";
+                          "'state_files check STEM VARIABLE [fields N] [files yes|no]', 'state_files verify FILE', "
+                          "'state_files field FILE NAME VARIABLE columns HEADER [missing VALUE]', "
+                          "'state_files resume STEM VARIABLE' or 'state_files discard STEM'";
 
 // The optional keywords after the fixed arguments; a message naming the bad one, or empty.
 std::string optional_keywords(int narg, char **arg, int first, bool may_append, size_t &fields, std::string &table,
@@ -75,6 +78,8 @@ void StateFiles::command(int narg, char **arg)
   else if (action == "field" && (narg == 6 || (narg == 8 && std::string(arg[6]) == "missing")) &&
            std::string(arg[4]) == "columns")
     message = field(narg, arg, value);
+  else if (action == "resume" && narg == 3) message = resume(arg[1], value);
+  else if (action == "discard" && narg == 2) message = discard(arg[1]);
   else message = std::string("state_files: ") + USAGE + (narg ? std::string(", got '") + arg[0] + "' with " +
                    std::to_string(narg - 1) + " argument(s)" : std::string(", got nothing"));
   message = shared(message);
@@ -85,17 +90,13 @@ void StateFiles::command(int narg, char **arg)
     input->one(std::string("variable ") + arg[2] + " equal " + std::to_string(flag));
   }
   if (action == "field") input->one(std::string("variable ") + arg[3] + " string " + shared(value));
+  if (action == "resume") input->one(std::string("variable ") + arg[2] + " equal " + shared(value));
 }
 
 // Rank 0's message, on every rank.
 std::string StateFiles::shared(const std::string &message)
 {
-  std::string text = comm->me == 0 ? message : "";
-  int length = static_cast<int>(text.size());
-  MPI_Bcast(&length, 1, MPI_INT, 0, world);
-  text.resize(length);
-  if (length) MPI_Bcast(&text[0], length, MPI_CHAR, 0, world);
-  return text;
+  return isopack::rank_zero_text(world, message);
 }
 
 // The text with its variables substituted, as print does (a quoted argument reaches a command as
@@ -190,5 +191,34 @@ std::string StateFiles::field(int narg, char **arg, std::string &value)
   const auto fields = isopack::split_fields(text.substr(0, text.size() - 1));
   const size_t index = static_cast<size_t>(column - columns.begin());
   if (index < fields.size() && !fields[index].empty()) value = fields[index];
+  return "";
+}
+
+// Whether a stage resumes from its checkpoint STEM.checkpoint (value: the checkpoint's step if it is
+// whole, else -1). One that is not whole is named in a warning and moved aside to STEM.checkpoint.torn.
+std::string StateFiles::resume(const std::string &stem, std::string &value)
+{
+  value = "-1";
+  if (comm->me != 0) return "";
+  std::string problem;
+  const long long step = isopack::checkpoint_step(stem, problem);
+  const std::string path = stem + ".checkpoint";
+  if (problem.empty()) {
+    value = std::to_string(step);
+    return "";
+  }
+  if (std::rename(path.c_str(), (path + ".torn").c_str()) != 0)
+    return "state_files resume: " + problem + "; and " + isopack::system_error("cannot move aside", path);
+  error->warning(FLERR, "state_files resume: {}; the stage starts again (the file is kept as {}.torn)", problem, path);
+  return "";
+}
+
+// Removes the checkpoint of a stage whose state is recorded.
+std::string StateFiles::discard(const std::string &stem)
+{
+  if (comm->me != 0) return "";
+  const std::string path = stem + ".checkpoint";
+  if (std::remove(path.c_str()) != 0 && errno != ENOENT)
+    return "state_files discard: " + isopack::system_error("cannot remove", path);
   return "";
 }

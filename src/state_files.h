@@ -5,6 +5,8 @@
      state_files check STEM VARIABLE [fields N] [files yes|no]
      state_files verify FILE
      state_files field FILE NAME VARIABLE columns HEADER [missing VALUE]
+     state_files resume STEM VARIABLE
+     state_files discard STEM
    commit: after record_files.lmp, checks that STEM.restart, .grains and .contacts are whole, writes
    their manifest STEM.check and then the row STEM.row, each whole or not at all, and appends the row
    to TABLE (its header first if TABLE is new). check: sets the equal-style VARIABLE to 1 if the state
@@ -13,7 +15,9 @@
    warning, so that the state is recomputed. verify:
    stops with an error if FILE (a restart to read) is not whole or differs from its manifest. field:
    sets the string VARIABLE to the field NAME (one of the tab-separated HEADER) of the row of the
-   state FILE (its .row or .restart); VALUE (default NONE) if there is none.
+   state FILE (its .row or .restart); VALUE (default NONE) if there is none. resume: sets the equal-style
+   VARIABLE to the step of STEM.checkpoint (fix checkpoint), the checkpoint a stage resumes from, if
+   it is whole, else -1 (one that is not is moved aside with a warning). discard: removes it.
    The checks are whole_files.h's; rank 0 decides, every rank takes its decision.
 ------------------------------------------------------------------------- */
 
@@ -42,6 +46,8 @@ class StateFiles : public Command {
   std::string check(int narg, char **arg, bool &complete);
   std::string verify(int narg, char **arg);
   std::string field(int narg, char **arg, std::string &value);
+  std::string resume(const std::string &stem, std::string &value);
+  std::string discard(const std::string &stem);
   std::string shared(const std::string &message);
   std::string substituted(const std::string &text);
 };

@@ -118,18 +118,72 @@ inline std::string dump_problem(const std::string &path)
   return "has no 'ITEM: ATOMS' or 'ITEM: ENTRIES' line (torn)";
 }
 
-// LAMMPS's restart files begin with this string (lmprestart.h, MAGIC_STRING, both versions).
+// LAMMPS's restart files begin and end with this string and its NUL (lmprestart.h, MAGIC_STRING;
+// write_restart.cpp writes it first and, after the last rank's atoms, last: both versions).
 inline const char *restart_magic()
 {
   return "LammpS RestartT";
+}
+
+// Empty if `text` is a whole restart file: a file cut short (a kill, a full disk) lacks the end.
+inline std::string restart_text_problem(const std::string &text)
+{
+  const std::string magic(restart_magic(), std::strlen(restart_magic()) + 1);
+  if (text.compare(0, magic.size() - 1, restart_magic()) != 0) return "is not a LAMMPS restart file (torn)";
+  if (text.size() < 2 * magic.size() || text.compare(text.size() - magic.size(), magic.size(), magic) != 0)
+    return "does not end in LAMMPS's restart magic string (torn)";
+  return "";
 }
 
 inline std::string restart_problem(const std::string &path)
 {
   std::string text;
   if (!read_text(path, text)) return "cannot be read: " + std::string(std::strerror(errno));
-  if (text.compare(0, std::strlen(restart_magic()), restart_magic()) != 0) return "is not a LAMMPS restart file (torn)";
-  return "";
+  return restart_text_problem(text);
+}
+
+// The time step a restart file was written at, from its header (write_restart.cpp, header(), both
+// versions): after the magic string, the endian flag and the format revision come the records
+// VERSION (a string), four sizes (ints), UNITS (a string) and NTIMESTEP (a bigint); each record is an
+// int flag, then an int length and that many chars for a string. -1 if the header is not of that form.
+inline long long restart_timestep(const std::string &text)
+{
+  size_t at = std::strlen(restart_magic()) + 1 + 2 * sizeof(int);
+  auto take = [&](void *value, size_t size) {
+    if (at + size > text.size()) return false;
+    std::memcpy(value, text.data() + at, size);
+    at += size;
+    return true;
+  };
+  auto skip_string = [&]() {
+    int flag = 0, length = 0;
+    if (!take(&flag, sizeof flag) || !take(&length, sizeof length) || length < 1 || length > 4096) return false;
+    at += static_cast<size_t>(length);
+    return at <= text.size();
+  };
+  int flag = 0, value = 0;
+  if (!skip_string()) return -1;
+  for (int size_record = 0; size_record < 4; ++size_record)
+    if (!take(&flag, sizeof flag) || !take(&value, sizeof value)) return -1;
+  int64_t step = -1;
+  if (!skip_string() || !take(&flag, sizeof flag) || !take(&step, sizeof step)) return -1;
+  return step;
+}
+
+// The checkpoint of a stage (fix checkpoint, relax.lmp): its step if it is a whole restart file whose
+// header reads, else -1 and what is wrong in `problem` (empty if there is none).
+inline long long checkpoint_step(const std::string &stem, std::string &problem)
+{
+  const std::string path = stem + ".checkpoint";
+  problem.clear();
+  struct stat present {};
+  if (stat(path.c_str(), &present) != 0) return -1;
+  std::string text;
+  problem = read_text(path, text) ? restart_text_problem(text) : "cannot be read";
+  const long long step = problem.empty() ? restart_timestep(text) : -1;
+  if (problem.empty() && step < 0) problem = "has a restart header this version does not read";
+  if (!problem.empty()) problem = path + " " + problem;
+  return step;
 }
 
 inline std::string system_error(const std::string &what, const std::string &path)
@@ -146,6 +200,16 @@ inline std::string write_checked(FILE *file, const std::string &path, const std:
   const std::string problem = written ? "" : system_error("cannot write", path);
   if (std::fclose(file) != 0 && problem.empty()) return system_error("cannot write", path);
   return problem;
+}
+
+// Flushes to the disk a file another writer has closed (LAMMPS's WriteRestart).
+inline std::string sync_file(const std::string &path)
+{
+  const int handle = open(path.c_str(), O_RDONLY);
+  if (handle < 0) return system_error("cannot open", path);
+  const bool synced = fsync(handle) == 0;
+  close(handle);
+  return synced ? "" : system_error("cannot write", path);
 }
 
 inline void sync_directory_of(const std::string &path)

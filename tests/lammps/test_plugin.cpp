@@ -17,6 +17,7 @@ namespace {
 const char *const ISOPACK_STYLES[][2] = {{"pair", "gran/hertz/mindlin"},
                                          {"fix", "press/quasistatic"},
                                          {"fix", "relax/quasistatic"},
+                                         {"fix", "checkpoint"},
                                          {"compute", "packing"},
                                          {"compute", "contact/fabric"},
                                          {"compute", "contact/local"},

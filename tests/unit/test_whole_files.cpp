@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <string>
 
@@ -20,9 +22,39 @@ class WholeFiles : public ::testing::Test {
   }
   void TearDown() override { std::system(("rm -rf " + directory).c_str()); }
   std::string path(const std::string &name) const { return directory + "/" + name; }
-  void write(const std::string &name, const std::string &text) const { std::ofstream(path(name)) << text; }
+  void write(const std::string &name, const std::string &text) const
+  {
+    std::ofstream(path(name), std::ios::binary) << text;
+  }
   std::string directory;
 };
+
+// A restart file as write_restart.cpp lays it out: the magic string with its NUL, the endian flag, the
+// format revision, the header records VERSION, four sizes, UNITS and NTIMESTEP, the rest, the magic
+// string again.
+std::string fake_restart(long long step, const std::string &rest = "rest")
+{
+  const std::string magic(isopack::restart_magic(), std::strlen(isopack::restart_magic()) + 1);
+  std::string text = magic;
+  auto put_int = [&](int value) { text.append(reinterpret_cast<const char *>(&value), sizeof value); };
+  auto put_string = [&](int flag, const std::string &value) {
+    put_int(flag);
+    put_int(static_cast<int>(value.size()) + 1);
+    text.append(value.c_str(), value.size() + 1);
+  };
+  put_int(1);
+  put_int(3);
+  put_string(0, "4 Feb 2025");
+  for (int flag = 1; flag <= 4; ++flag) {
+    put_int(flag);
+    put_int(8);
+  }
+  put_string(5, "si");
+  put_int(6);
+  const int64_t step64 = step;
+  text.append(reinterpret_cast<const char *>(&step64), sizeof step64);
+  return text + rest + magic;
+}
 
 const char *const DUMP = "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
                          "ITEM: ATOMS id x\n1 0.25\n2 0.75\n";
@@ -57,10 +89,13 @@ TEST_F(WholeFiles, DumpWholeOrTornIsTold)
 
 TEST_F(WholeFiles, RestartMagicAndRowShape)
 {
-  write("state.restart", std::string(isopack::restart_magic()) + "rest");
+  write("state.restart", fake_restart(7));
   write("other.restart", "garbage");
   EXPECT_EQ(isopack::restart_problem(path("state.restart")), "");
   EXPECT_EQ(isopack::restart_problem(path("other.restart")), "is not a LAMMPS restart file (torn)");
+  const std::string whole = fake_restart(7);
+  write("cut.restart", whole.substr(0, whole.size() - 1));
+  EXPECT_EQ(isopack::restart_problem(path("cut.restart")), "does not end in LAMMPS's restart magic string (torn)");
   write("row", "a\tb\tc\n");
   EXPECT_EQ(isopack::row_problem(path("row"), 3), "");
   EXPECT_EQ(isopack::row_problem(path("row"), 0), "");
@@ -95,7 +130,7 @@ TEST_F(WholeFiles, AppendWholeAppends)
 TEST_F(WholeFiles, ManifestCatchesAFlippedByteAndAllowsADeletedDump)
 {
   const std::string stem = path("A-1-00-assemble");
-  write("A-1-00-assemble.restart", std::string(isopack::restart_magic()) + std::string(5000, 'x'));
+  write("A-1-00-assemble.restart", fake_restart(0, std::string(5000, 'x')));
   write("A-1-00-assemble.grains", DUMP);
   write("A-1-00-assemble.contacts", DUMP);
   EXPECT_EQ(isopack::state_problem(stem), "");    // no manifest: wholeness only
@@ -103,9 +138,27 @@ TEST_F(WholeFiles, ManifestCatchesAFlippedByteAndAllowsADeletedDump)
   EXPECT_EQ(isopack::state_problem(stem), "");
   std::remove((stem + ".contacts").c_str());
   EXPECT_EQ(isopack::state_problem(stem), "");    // a dump deleted to save space
-  write("A-1-00-assemble.restart", std::string(isopack::restart_magic()) + std::string(4999, 'x') + "y");
+  write("A-1-00-assemble.restart", fake_restart(0, std::string(4999, 'x') + "y"));
   EXPECT_EQ(isopack::state_problem(stem),
             stem + ".restart differs from its size and checksum in " + stem + ".check (corrupt)");
   std::remove((stem + ".restart").c_str());
   EXPECT_NE(isopack::state_problem(stem).find(stem + ".restart cannot be read"), std::string::npos);
+}
+
+TEST_F(WholeFiles, ACheckpointTellsItsStepOrWhatIsWrong)
+{
+  const std::string stem = path("A-1-00-assemble");
+  std::string problem = "unset";
+  EXPECT_EQ(isopack::checkpoint_step(stem, problem), -1);    // none: nothing wrong, nothing to resume
+  EXPECT_EQ(problem, "");
+  write("A-1-00-assemble.checkpoint", fake_restart(1234567890123LL));
+  EXPECT_EQ(isopack::restart_timestep(fake_restart(1234567890123LL)), 1234567890123LL);
+  EXPECT_EQ(isopack::checkpoint_step(stem, problem), 1234567890123LL);
+  EXPECT_EQ(problem, "");
+  const std::string whole = fake_restart(42);
+  write("A-1-00-assemble.checkpoint", whole.substr(0, whole.size() / 2));
+  EXPECT_EQ(isopack::checkpoint_step(stem, problem), -1);
+  EXPECT_EQ(problem, stem + ".checkpoint does not end in LAMMPS's restart magic string (torn)");
+  // a header cut inside its records reads as no step at all
+  EXPECT_EQ(isopack::restart_timestep(whole.substr(0, 40)), -1);
 }
