@@ -3,12 +3,15 @@
 "Resuming"): they do not change the assembled state, and an assembly killed midway resumes from the last
 one, keeps its step limit, and leaves no checkpoint once its state is recorded."""
 import os
+import re
 import signal
 import subprocess
+import sys
 import time
 
 import pytest
 
+from conftest import PYTHON_DIR, ROOT
 from deck_run import LMP, deck
 from isopack_analysis.campaign import launch
 from isopack_analysis.io import summary
@@ -74,7 +77,7 @@ def test_a_killed_assembly_resumes_from_its_last_checkpoint(uninterrupted, tmp_p
 
     status, output = assemble(run_dir, checkpoint_every=EVERY)
     assert status == 0, output
-    resumed_at = [int(line.split()[-1]) for line in output.splitlines() if "resumes from its checkpoint at step" in line]
+    resumed_at = [int(line.split()[-1]) for line in output.splitlines() if line.startswith(f"RESUMED {STEM} from its checkpoint at step")]
     assert len(resumed_at) == 1 and resumed_at[0] >= EVERY, output
     row = the_row(run_dir)
     assert int(row["steps"]) > resumed_at[0]    # the steps count from the gas, not from the resumption
@@ -98,6 +101,28 @@ def test_a_torn_checkpoint_is_set_aside_and_the_assembly_starts_again(uninterrup
     status, output = assemble(run_dir, checkpoint_every=EVERY)
     assert status == 0, output
     assert f"{checkpoint} does not end in LAMMPS's restart magic string (torn); the stage starts again" in output
-    assert "resumes from its checkpoint" not in output
+    assert "RESUMED" not in output
     assert without_wall(the_row(run_dir)) == without_wall(the_row(uninterrupted))
     assert os.path.getsize(checkpoint + ".torn") == len(torn)
+
+
+def test_a_study_killed_while_assembling_resumes_when_run_again(tmp_path):
+    """The driver's way: `./isopack study` killed (SIGTERM: its solver ends with it), then the same command
+    again goes on from the checkpoint, and its progress says so."""
+    run_dir = str(tmp_path / "R")
+    command = [sys.executable, "-m", "isopack_analysis", "study", "--series", "A", "--samples", "1", "--n", "300",
+               "--assemble-only", "--var", "checkpoint_every", str(EVERY), "--out", run_dir]
+    env = dict(os.environ, PYTHONPATH=PYTHON_DIR)
+    checkpoint = os.path.join(run_dir, "states", STEM + ".checkpoint")
+    driver = subprocess.Popen(command, env=env, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while not os.path.exists(checkpoint) and driver.poll() is None and time.time() < deadline:
+        time.sleep(0.02)
+    driver.send_signal(signal.SIGTERM)
+    driver.wait(timeout=30)
+    assert os.path.exists(checkpoint), "the study ended or wrote no checkpoint before it was killed"
+    again = subprocess.run(command, env=env, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0, again.stdout + again.stderr
+    assert re.search(rf"A-1: RESUMED {STEM} from its checkpoint at step \d+", again.stdout), again.stdout
+    assert f"ASSEMBLED {STEM}" in again.stdout
+    assert not os.path.exists(checkpoint)

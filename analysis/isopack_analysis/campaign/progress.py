@@ -95,7 +95,7 @@ class Progress:
         """One line of LAMMPS's screen output."""
         if line.startswith("WARNING: New thermo_style"):
             return    # protocol C changes the progress line and back
-        if line.startswith(("STATE ", "LEVEL ", "WARNING", "ERROR", "ASSEMBLED", "CYCLE DONE")):
+        if line.startswith(("STATE ", "LEVEL ", "WARNING", "ERROR", "ASSEMBLED", "RESUMED", "CYCLE DONE")):
             self.say(job, line.strip() + (self.state_note(line) if line.startswith("STATE ") else ""))
             return
         values = parse_thermo(line)
