@@ -57,7 +57,7 @@ set(ISOPACK_STYLE_SOURCES ${ISOPACK_PAIR_SOURCES}
   src/check_variables.cpp src/state_files.cpp src/compute_contact_local.cpp src/compute_contact_fabric.cpp src/compute_packing.cpp
   src/compute_structure_factor.cpp src/force_carrying_contacts.cpp
   src/fix_press_quasistatic.cpp src/fix_press_quasistatic_measure.cpp src/fix_press_quasistatic_settings.cpp
-  src/fix_press_quasistatic_outputs.cpp
+  src/fix_press_quasistatic_outputs.cpp src/fix_press_quasistatic_integrate.cpp
   src/fix_relax_quasistatic.cpp src/fix_relax_quasistatic_settings.cpp)
 add_library(isopack_styles OBJECT ${ISOPACK_STYLE_SOURCES})
 set_target_properties(isopack_styles PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -79,9 +79,11 @@ isopack_lammps_target(isopack_styles)
 # (AVX-512 with FMA measured no faster). All the pair style's files, so that both loops are alike.
 set(ISOPACK_BATCH_OPTIONS "-fopenmp-simd;-fno-trapping-math;-ffp-contract=off")
 set_source_files_properties(${ISOPACK_PAIR_SOURCES} PROPERTIES COMPILE_OPTIONS "${ISOPACK_BATCH_OPTIONS}")
-# fix press/quasistatic remaps the atoms with LAMMPS's arithmetic (Domain::x2lamda, lamda2x), built without
-# FMA: no contraction there either (a -march with FMA would otherwise change the positions' last bits)
-set_source_files_properties(src/fix_press_quasistatic.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# fix press/quasistatic remaps the atoms with LAMMPS's arithmetic (Domain::x2lamda, lamda2x) and, with
+# integrate yes, moves them with fix nve/sphere's, both built without FMA: no contraction there either (a
+# -march with FMA would otherwise change the last bits); its sums are made in two files, alike
+set_source_files_properties(src/fix_press_quasistatic.cpp src/fix_press_quasistatic_integrate.cpp
+  src/fix_press_quasistatic_measure.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
 function(isopack_plugin_module target outdir)
   add_library(${target} MODULE ${PROJECT_SOURCE_DIR}/src/isopack_plugin.cpp $<TARGET_OBJECTS:isopack_styles>)

@@ -36,6 +36,7 @@ using namespace FixConst;
 int FixPressQuasistatic::setmask()
 {
   int mask = POST_INTEGRATE | END_OF_STEP;
+  if (integrate) mask |= INITIAL_INTEGRATE | FINAL_INTEGRATE;
   if (force_reneighbor) mask |= PRE_EXCHANGE;
   return mask;
 }
@@ -115,6 +116,8 @@ void FixPressQuasistatic::init()
   // the cell's rate restored from the file, as the continuous run sees that of its last step
   publish_box_rate();
 
+  plan_integration();
+
   hertz_mindlin = dynamic_cast<PairGranHertzMindlin *>(force->pair_match("gran/hertz/mindlin", 1));
   if (hertz_mindlin) hertz_mindlin->request_stiffness_sums();
   // also with gran/hertz/mindlin: the fallback when its sums are not those of this step
@@ -143,6 +146,7 @@ void FixPressQuasistatic::setup(int)
   mean_mass = total[1] / total[2];
 
   publish_box_rate();    // a restarted run uses the rate of the step written
+  kicked_sums_step = -1;    // the atoms may have changed since the last step's pass
   measure();
   check_time_step();
   // The set-up force evaluation uses full-step velocities where the step itself used half-step
@@ -157,6 +161,13 @@ void FixPressQuasistatic::setup(int)
 ------------------------------------------------------------------------- */
 
 void FixPressQuasistatic::post_integrate()
+{
+  if (!fused_remap) remap_cell(next_cell_shape(), false);
+}
+
+// The cell's shape at the end of this step: its velocity gradient from the stress and stiffness
+// kept for control, and the imposed rates.
+isopack::CellShape FixPressQuasistatic::next_cell_shape()
 {
   update_targets();
   const double nktv2p = force->nktv2p;
@@ -183,7 +194,7 @@ void FixPressQuasistatic::post_integrate()
     gradient.shear[k] = shear_rate[k];
     shear_strain[k] += shear_rate[k] * update->dt;
   }
-  remap_cell(isopack::advance_shape(cell_shape(), gradient, update->dt));
+  return isopack::advance_shape(cell_shape(), gradient, update->dt);
 }
 
 isopack::CellShape FixPressQuasistatic::cell_shape() const
@@ -214,11 +225,9 @@ void FixPressQuasistatic::apply_shape(const isopack::CellShape &shape)
   domain->set_local_box();
 }
 
-// The atoms follow the cell affinely: x -> lamda in the old cell -> x in the new one, with the very
-// operations of LAMMPS's Domain::x2lamda(n) and lamda2x(n) (the same in every version IsoPack builds
-// for), fused into one pass over the atoms (the same bits: this file is compiled without FMA
-// contraction, as LAMMPS is).
-void FixPressQuasistatic::remap_cell(const isopack::CellShape &shape)
+// The atoms follow the cell affinely (affine_remap.h: LAMMPS's x2lamda and lamda2x in one pass),
+// after the first half step of the grains or, with `integrate yes` and nothing between, with it.
+void FixPressQuasistatic::remap_cell(const isopack::CellShape &shape, bool with_first_half_step)
 {
   double old_inverse[6], old_low[3];
   for (int k = 0; k < 6; k++) old_inverse[k] = domain->h_inv[k];
@@ -226,27 +235,18 @@ void FixPressQuasistatic::remap_cell(const isopack::CellShape &shape)
   for (int k = 0; k < 3; k++)
     box_rate[k] = (shape.length[k] - domain->prd[k]) / update->dt;    // LAMMPS: rate of the box lengths
   apply_shape(shape);
-  remap_atoms(old_inverse, old_low, domain->h, domain->boxlo);
+  const isopack::AffineRemap remap(old_inverse, old_low, domain->h, domain->boxlo);
+  if (with_first_half_step) first_half_step_and_remap(remap);
+  else remap_atoms(remap);
   publish_box_rate();
 }
 
-void FixPressQuasistatic::remap_atoms(const double *inverse, const double *low, const double *h,
-                                      const double *new_low)
+void FixPressQuasistatic::remap_atoms(const isopack::AffineRemap &remap)
 {
   double *__restrict x = atom->x[0];
   const int nlocal = atom->nlocal;
-  const double i0 = inverse[0], i1 = inverse[1], i2 = inverse[2], i3 = inverse[3], i4 = inverse[4], i5 = inverse[5];
-  const double h0 = h[0], h1 = h[1], h2 = h[2], h3 = h[3], h4 = h[4], h5 = h[5];
-  const double lo0 = low[0], lo1 = low[1], lo2 = low[2], new0 = new_low[0], new1 = new_low[1], new2 = new_low[2];
-  for (int i = 0; i < nlocal; i++) {
-    const double delta0 = x[3 * i + 0] - lo0, delta1 = x[3 * i + 1] - lo1, delta2 = x[3 * i + 2] - lo2;
-    const double lamda0 = i0 * delta0 + i5 * delta1 + i4 * delta2;
-    const double lamda1 = i1 * delta1 + i3 * delta2;
-    const double lamda2 = i2 * delta2;
-    x[3 * i + 0] = h0 * lamda0 + h5 * lamda1 + h4 * lamda2 + new0;
-    x[3 * i + 1] = h1 * lamda1 + h3 * lamda2 + new1;
-    x[3 * i + 2] = h2 * lamda2 + new2;
-  }
+  const isopack::AffineRemap map = remap;    // a local copy: its members stay in registers
+  for (int i = 0; i < nlocal; i++) map.apply(&x[3 * i]);
 }
 
 // domain->h_rate: dL/dt of the lengths, and of the tilts the rates whose (dh/dt) h^-1 has exactly

@@ -17,8 +17,11 @@ FixStyle(press/quasistatic,FixPressQuasistatic);
 
 #include "fix.h"
 
+#include "affine_remap.h"
 #include "cell_controller.h"
 #include "equilibrium_test.h"
+#include "step_grain_sums.h"
+#include "sphere_verlet.h"
 
 #include <string>
 #include <vector>
@@ -33,8 +36,10 @@ class FixPressQuasistatic : public Fix {
   void init() override;
   void init_list(int, class NeighList *) override;
   void setup(int) override;
+  void initial_integrate(int) override;
   void post_integrate() override;
   void pre_exchange() override;
+  void final_integrate() override;
   void end_of_step() override;
   double compute_scalar() override;
   double compute_vector(int) override;
@@ -71,6 +76,16 @@ class FixPressQuasistatic : public Fix {
   isopack::CellParameters cell;
   isopack::EquilibriumTolerances tolerances;
   bool release_spin;     // free-spin treatment (equilibrium_test.h)
+
+  // integrate yes: the fix is the grains' integrator, fix nve/sphere's step in its own passes
+  // (fix_press_quasistatic_integrate.cpp)
+  bool integrate;
+  bool fused_remap;    // the first half step and the remap in one pass (no other fix acts between them)
+  bool fused_sums;     // the second half kick and the end-of-step sums in one pass (likewise)
+  isopack::SphereKickFactors kick_factors;
+  isopack::StepGrainSums kicked_sums;    // this rank's sums of the second half kick's pass
+  double kicked_largest[2];          // its largest |force| and |torque| component
+  bigint kicked_sums_step = -1;      // the step they are of (-1: none to use)
 
   std::string id_press;
   class Compute *pressure;
@@ -113,6 +128,10 @@ class FixPressQuasistatic : public Fix {
   int nonfinite_kinds_all = 0;            // bits: position, velocity, spin, force, torque
 
   class KeywordParser;    // the constructor's keywords (fix_press_quasistatic_settings.cpp)
+  void check_integration_style();
+  void plan_integration();
+  void first_half_step();
+  void second_half_kick();
   void check_box();
   void check_controls();
   void check_finite();
@@ -148,8 +167,10 @@ class FixPressQuasistatic : public Fix {
   isopack::PackingMeasurement measure_grains(const double *totals, const double *largest, double &translational_energy,
                                              double &rotational_energy);
   double release_spin_of_group();
-  void remap_cell(const isopack::CellShape &shape);
-  void remap_atoms(const double *inverse, const double *low, const double *h, const double *new_low);
+  isopack::CellShape next_cell_shape();
+  void remap_cell(const isopack::CellShape &shape, bool with_first_half_step);
+  void remap_atoms(const isopack::AffineRemap &remap);
+  void first_half_step_and_remap(const isopack::AffineRemap &remap);
   void publish_box_rate();
   void flip_cell_if_needed();
 };

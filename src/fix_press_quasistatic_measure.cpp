@@ -8,6 +8,7 @@
 #include "fix_press_quasistatic.h"
 
 #include "cpu_clones.h"
+#include "step_grain_sums.h"
 #include "pair_gran_hertz_mindlin.h"
 
 #include "atom.h"
@@ -32,8 +33,6 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
-
-constexpr double SPHERE_INERTIA = 0.4;    // I = 0.4 m r^2
 
 // What is not finite on one grain, as bits of NONFINITE_NAME.
 const char *const NONFINITE_NAME[5] = {"position", "velocity", "spin", "force", "torque"};
@@ -71,30 +70,6 @@ double largest_magnitude(const double *__restrict values, int n)
   }
   return largest;
 }
-
-// What the fix sums over its grains, accumulated atom by atom (each sum in the order of the atoms).
-struct AtomSums {
-  double kinetic[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};    // m v v: xx yy zz, then yz xz xy
-  double momentum[3] = {0.0, 0.0, 0.0};
-  double cubed_radii = 0.0, translational = 0.0, rotational = 0.0, mass = 0.0, nonfinite = 0.0;
-
-  void add_kinetic(double m, const double *v)
-  {
-    for (int k = 0; k < 3; k++) kinetic[k] += m * v[k] * v[k];
-    kinetic[3 + isopack::YZ] += m * v[1] * v[2];
-    kinetic[3 + isopack::XZ] += m * v[0] * v[2];
-    kinetic[3 + isopack::XY] += m * v[0] * v[1];
-  }
-  void add_grain(double m, double radius, const double *v, const double *omega)
-  {
-    cubed_radii += radius * radius * radius;
-    const double inertia = SPHERE_INERTIA * m * radius * radius;
-    translational += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    rotational += 0.5 * inertia * (omega[0] * omega[0] + omega[1] * omega[1] + omega[2] * omega[2]);
-    for (int k = 0; k < 3; k++) momentum[k] += m * v[k];
-    mass += m;
-  }
-};
 
 std::string join_tags(const std::vector<tagint> &tags)
 {
@@ -247,9 +222,14 @@ void FixPressQuasistatic::sum_atoms(double *sums, double *largest, int &kinds)
   const int *type = atom->type, *mask = atom->mask;
   const int nlocal = atom->nlocal;
   local_nonfinite.clear();
-  AtomSums total;
+  isopack::StepGrainSums total;
   double max_force = 0.0, max_torque = 0.0;
-  if (igroup == 0 && nonfinite_marker(x, v, omega, f, torque, 3 * nlocal) == 0.0) {
+  if (kicked_sums_step == update->ntimestep) {    // summed in the pass of the second half kick, all finite
+    total = kicked_sums;
+    max_force = kicked_largest[0];
+    max_torque = kicked_largest[1];
+    kicked_sums_step = -1;
+  } else if (igroup == 0 && nonfinite_marker(x, v, omega, f, torque, 3 * nlocal) == 0.0) {
     max_force = largest_magnitude(f, 3 * nlocal);
     max_torque = largest_magnitude(torque, 3 * nlocal);
     for (int i = 0; i < nlocal; i++) {
@@ -408,7 +388,7 @@ double FixPressQuasistatic::release_spin_of_group()
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
     const double mass = atom->rmass ? atom->rmass[i] : atom->mass[atom->type[i]];
-    const double inertia = SPHERE_INERTIA * mass * atom->radius[i] * atom->radius[i];
+    const double inertia = isopack::SPHERE_INERTIA * mass * atom->radius[i] * atom->radius[i];
     local += 0.5 * inertia * (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2]);
     omega[i][0] = omega[i][1] = omega[i][2] = 0.0;
   }

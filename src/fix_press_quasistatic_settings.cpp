@@ -37,7 +37,7 @@ namespace {
 const char USAGE[] = "fix press/quasistatic: expected 'fix ID group press/quasistatic "
                      "iso P | x C y C z C (C: P, stress P, rate I or fixed) [yz|xz|xy rate I] [pref P] [imax I] "
                      "[relax c] [response c] [integral c] [tolerance force eF stress eS energy eE] [spin release|keep] "
-                     "[origin restart|here] [flip yes|no]'";
+                     "[origin restart|here] [flip yes|no] [integrate yes|no]'";
 }    // namespace
 
 // The constructor's words after the style name, read keyword by keyword into the fix's settings.
@@ -62,7 +62,7 @@ class FixPressQuasistatic::KeywordParser {
   void parse_tilt();
   void parse_reference();
   void parse_origin();
-  void parse_flip();
+  void parse_switch();
   void parse_imax();
   void parse_cell_constant();
   void parse_integral();
@@ -87,7 +87,8 @@ void FixPressQuasistatic::KeywordParser::parse()
       {"xy", &KeywordParser::parse_tilt},
       {"pref", &KeywordParser::parse_reference},
       {"origin", &KeywordParser::parse_origin},
-      {"flip", &KeywordParser::parse_flip},
+      {"flip", &KeywordParser::parse_switch},
+      {"integrate", &KeywordParser::parse_switch},
       {"imax", &KeywordParser::parse_imax},
       {"relax", &KeywordParser::parse_cell_constant},
       {"response", &KeywordParser::parse_cell_constant},
@@ -213,10 +214,11 @@ void FixPressQuasistatic::KeywordParser::parse_origin()
   fix.origin_here = two_way_choice("here", "restart");
 }
 
-// flip yes|no
-void FixPressQuasistatic::KeywordParser::parse_flip()
+// flip yes|no, integrate yes|no
+void FixPressQuasistatic::KeywordParser::parse_switch()
 {
-  fix.flip_enabled = two_way_choice("yes", "no");
+  bool &setting = strcmp(arg[iarg], "flip") == 0 ? fix.flip_enabled : fix.integrate;
+  setting = two_way_choice("yes", "no");
 }
 
 // imax I
@@ -309,7 +311,7 @@ void FixPressQuasistatic::KeywordParser::check_reference() const
 
 FixPressQuasistatic::FixPressQuasistatic(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), reference_given(false), origin_here(false), flip_enabled(true), integral_given(false),
-    release_spin(true),
+    release_spin(true), integrate(false), fused_remap(false), fused_sums(false),
     pressure(nullptr), list(nullptr), hertz_mindlin(nullptr), irregular(nullptr), mean_diameter(0.0),
     mean_mass(0.0), grain_count(0), coordination(0.0), solid_fraction(0.0), rotational_energy_ratio(0.0),
     spin_releases(0), network_losses(0)
@@ -329,6 +331,7 @@ FixPressQuasistatic::FixPressQuasistatic(LAMMPS *lmp, int narg, char **arg) :
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "fix press/quasistatic needs finite-size spheres with radius, omega and torque "
                       "(atom_style sphere)");
+  check_integration_style();
 
   // x, y and z: LAMMPS's Domain::init() then refuses a second fix that changes any of them ("Must not
   // have multiple fixes change box parameter x"); one that changes only the tilts needs a triclinic
