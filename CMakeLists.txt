@@ -142,7 +142,8 @@ add_executable(isopack_lammps_tests
   tests/lammps/contact_rows.cpp tests/lammps/outputs_file.cpp
   tests/lammps/test_check_variables.cpp tests/lammps/test_state_files.cpp tests/lammps/test_compute_contact_local.cpp
   tests/lammps/test_compute_contact_fabric.cpp tests/lammps/test_compute_packing.cpp tests/lammps/test_compute_structure_factor.cpp
-  tests/lammps/test_fix_press_quasistatic.cpp tests/lammps/test_fix_relax_quasistatic.cpp
+  tests/lammps/test_fix_press_quasistatic.cpp tests/lammps/test_fix_press_quasistatic_integrate.cpp
+  tests/lammps/test_fix_relax_quasistatic.cpp
   tests/lammps/test_pair_gran_hertz_mindlin.cpp tests/lammps/test_plugin.cpp
   tests/lammps/reference_file.cpp tests/lammps/test_reference_data.cpp)
 target_include_directories(isopack_lammps_tests PRIVATE ${PROJECT_SOURCE_DIR}/src
