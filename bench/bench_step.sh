@@ -4,11 +4,12 @@
 # (bench/step/jammed_4000.data.gz, made by bench/step/make_state.lmp), three stacks side by side in one
 # run, alternating inside each repeat so that load from elsewhere hits all alike:
 #   gran/hertz/mindlin + press/quasistatic; pair granular + press/berendsen; gran/hertz/history +
-#   press/berendsen (fix nve/sphere in each; bench/step/stack_*.lmp).
+#   press/berendsen (fix nve/sphere in each; bench/step/stack_*.lmp); and ours with the integrator in
+#   the cell fix (press/quasistatic integrate yes, no nve/sphere: stack_fused.lmp).
 # Prints ns per atom-step of the whole step, of Pair and of Modify (LAMMPS's timer), best of the
-# repeats, and the ratios to ours.
+# repeats, the ratios to ours, and the other stacks' to the fused one.
 #   bench/bench_step.sh [steps=4000] [repeats=3]
-# Environment: BENCH_STACKS (default "mindlin granular history"); BENCH_SCALING=1 also times ours on
+# Environment: BENCH_STACKS (default "mindlin granular history fused"); BENCH_SCALING=1 also times ours on
 # the state replicated R x R x R for each R of BENCH_SCALING_REPLICAS (default 2: 32 000 beads; "2 4"
 # adds 256 000) on 1 and 2 ranks, BENCH_SCALING_STEPS=1000 steps at 32 000 beads and as many
 # atom-steps at larger sizes (at least 200 steps), and prints the efficiency and the cost per step
@@ -48,7 +49,7 @@ run() {    # run STACK RANKS REPLICATE STEPS REPEAT
 echo "LAMMPS $("$ISOPACK_LMP" -h | sed -n 's/^Large-scale .* Simulator - //p' | head -n1), plugin ${LAMMPS_PLUGIN_PATH}," \
   "logs in $WORK/logs; load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 for repeat in $(seq 1 "$REPEATS"); do
-  for stack in ${BENCH_STACKS:-mindlin granular history}; do run "$stack" 1 1 "$STEPS" "$repeat"; done
+  for stack in ${BENCH_STACKS:-mindlin granular history fused}; do run "$stack" 1 1 "$STEPS" "$repeat"; done
   if [ "${BENCH_SCALING:-0}" = 1 ]; then
     for copies in ${BENCH_SCALING_REPLICAS:-2}; do
       steps=$(( ${BENCH_SCALING_STEPS:-1000} * 8 / (copies * copies * copies) ))

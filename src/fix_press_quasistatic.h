@@ -84,8 +84,7 @@ class FixPressQuasistatic : public Fix {
   bool fused_sums;     // the second half kick and the end-of-step sums in one pass (likewise)
   isopack::SphereKickFactors kick_factors;
   isopack::StepGrainSums kicked_sums;    // this rank's sums of the second half kick's pass
-  double kicked_largest[2];          // its largest |force| and |torque| component
-  bigint kicked_sums_step = -1;      // the step they are of (-1: none to use)
+  bigint kicked_sums_step = -1;          // the step they are of (-1: none to use)
 
   std::string id_press;
   class Compute *pressure;

@@ -113,8 +113,16 @@ void FixPressQuasistatic::first_half_step()
   const double dtv = update->dt;
   kick_factors.start(0.5 * update->dt * force->ftm2v, nlocal);    // FixNVE::init's dtf
   for (int i = 0; i < nlocal; i++) {
-    isopack::half_kick(kick_factors.of(i, rmass[i], radius[i]), &f[3 * i], &torque[3 * i], &v[3 * i], &omega[3 * i]);
-    isopack::drift(dtv, &v[3 * i], &x[3 * i]);
+    const double *factors = kick_factors.of(i, rmass[i], radius[i]);
+    double vi[3], wi[3], xi[3];
+    isopack::copy3(&v[3 * i], vi);
+    isopack::copy3(&omega[3 * i], wi);
+    isopack::copy3(&x[3 * i], xi);
+    isopack::half_kick(factors, &f[3 * i], &torque[3 * i], vi, wi);
+    isopack::drift(dtv, vi, xi);
+    isopack::copy3(vi, &v[3 * i]);
+    isopack::copy3(wi, &omega[3 * i]);
+    isopack::copy3(xi, &x[3 * i]);
   }
 }
 
@@ -129,24 +137,30 @@ void FixPressQuasistatic::first_half_step_and_remap(const isopack::AffineRemap &
   const isopack::AffineRemap map = remap;
   kick_factors.start(0.5 * update->dt * force->ftm2v, nlocal);
   for (int i = 0; i < nlocal; i++) {
-    isopack::half_kick(kick_factors.of(i, rmass[i], radius[i]), &f[3 * i], &torque[3 * i], &v[3 * i], &omega[3 * i]);
-    isopack::drift(dtv, &v[3 * i], &x[3 * i]);
-    map.apply(&x[3 * i]);
+    const double *factors = kick_factors.of(i, rmass[i], radius[i]);
+    double vi[3], wi[3], xi[3];
+    isopack::copy3(&v[3 * i], vi);
+    isopack::copy3(&omega[3 * i], wi);
+    isopack::copy3(&x[3 * i], xi);
+    isopack::half_kick(factors, &f[3 * i], &torque[3 * i], vi, wi);
+    isopack::drift(dtv, vi, xi);
+    map.apply(xi);
+    isopack::copy3(vi, &v[3 * i]);
+    isopack::copy3(wi, &omega[3 * i]);
+    isopack::copy3(xi, &x[3 * i]);
   }
 }
 
-// FixNVESphere::final_integrate; with fused_sums, what sum_atoms() would sum next in end_of_step,
-// from the kicked values: kept for it when every value is finite (else it sums them itself, to name
-// the grains).
+// FixNVESphere::final_integrate; with fused_sums, also the sums sum_atoms() would make next in
+// end_of_step from the kicked values, kept for it (it uses them when every value is finite, and
+// else sums them itself, to name the grains).
 void FixPressQuasistatic::second_half_kick()
 {
-  const double *__restrict x = atom->x[0];
   double *__restrict v = atom->v[0], *__restrict omega = atom->omega[0];
   const double *__restrict f = atom->f[0], *__restrict torque = atom->torque[0];
   const double *radius = atom->radius, *rmass = atom->rmass;
   const int nlocal = atom->nlocal;
   kick_factors.start(0.5 * update->dt * force->ftm2v, nlocal);
-  kicked_sums_step = -1;
   if (!fused_sums) {
     for (int i = 0; i < nlocal; i++)
       isopack::half_kick(kick_factors.of(i, rmass[i], radius[i]), &f[3 * i], &torque[3 * i], &v[3 * i],
@@ -154,20 +168,17 @@ void FixPressQuasistatic::second_half_kick()
     return;
   }
   isopack::StepGrainSums sums;
-  double marker = 0.0, max_force = 0.0, max_torque = 0.0;
   for (int i = 0; i < nlocal; i++) {
-    isopack::half_kick(kick_factors.of(i, rmass[i], radius[i]), &f[3 * i], &torque[3 * i], &v[3 * i], &omega[3 * i]);
-    sums.add_kinetic(rmass[i], &v[3 * i]);
-    sums.add_grain(rmass[i], radius[i], &v[3 * i], &omega[3 * i]);
-    marker += isopack::nonfinite_term(&x[3 * i]) + isopack::nonfinite_term(&v[3 * i]) +
-        isopack::nonfinite_term(&omega[3 * i]) + isopack::nonfinite_term(&f[3 * i]) +
-        isopack::nonfinite_term(&torque[3 * i]);
-    max_force = isopack::largest_of(&f[3 * i], max_force);
-    max_torque = isopack::largest_of(&torque[3 * i], max_torque);
+    const double *factors = kick_factors.of(i, rmass[i], radius[i]);
+    double vi[3], wi[3];
+    isopack::copy3(&v[3 * i], vi);
+    isopack::copy3(&omega[3 * i], wi);
+    isopack::half_kick(factors, &f[3 * i], &torque[3 * i], vi, wi);
+    isopack::copy3(vi, &v[3 * i]);
+    isopack::copy3(wi, &omega[3 * i]);
+    sums.add_kinetic(rmass[i], vi);
+    sums.add_grain(rmass[i], radius[i], vi, wi);
   }
-  if (marker != 0.0) return;
   kicked_sums = sums;
-  kicked_largest[0] = max_force;
-  kicked_largest[1] = max_torque;
   kicked_sums_step = update->ntimestep;
 }

@@ -224,18 +224,19 @@ void FixPressQuasistatic::sum_atoms(double *sums, double *largest, int &kinds)
   local_nonfinite.clear();
   isopack::StepGrainSums total;
   double max_force = 0.0, max_torque = 0.0;
-  if (kicked_sums_step == update->ntimestep) {    // summed in the pass of the second half kick, all finite
-    total = kicked_sums;
-    max_force = kicked_largest[0];
-    max_torque = kicked_largest[1];
-    kicked_sums_step = -1;
-  } else if (igroup == 0 && nonfinite_marker(x, v, omega, f, torque, 3 * nlocal) == 0.0) {
+  const bool kicked = kicked_sums_step == update->ntimestep;    // summed in the second half kick's pass
+  kicked_sums_step = -1;
+  if (igroup == 0 && nonfinite_marker(x, v, omega, f, torque, 3 * nlocal) == 0.0) {
     max_force = largest_magnitude(f, 3 * nlocal);
     max_torque = largest_magnitude(torque, 3 * nlocal);
-    for (int i = 0; i < nlocal; i++) {
-      const double mass = rmass ? rmass[i] : type_mass[type[i]];
-      total.add_kinetic(mass, &v[3 * i]);
-      total.add_grain(mass, radius[i], &v[3 * i], &omega[3 * i]);
+    if (kicked) {
+      total = kicked_sums;
+    } else {
+      for (int i = 0; i < nlocal; i++) {
+        const double mass = rmass ? rmass[i] : type_mass[type[i]];
+        total.add_kinetic(mass, &v[3 * i]);
+        total.add_grain(mass, radius[i], &v[3 * i], &omega[3 * i]);
+      }
     }
   } else {
     for (int i = 0; i < nlocal; i++) {

@@ -57,14 +57,24 @@ class SphereKickFactors {
 };
 
 // The half kick of one grain: v += dtfm f, omega += dtirotate torque (factors from SphereKickFactors).
+// The callers pass local copies of v, omega and x and store them after: the compiler then keeps them
+// in registers, which it cannot prove safe for the atom arrays.
 inline void half_kick(const double *factors, const double *f, const double *torque, double *v, double *omega)
 {
-  v[0] += factors[0] * f[0];
-  v[1] += factors[0] * f[1];
-  v[2] += factors[0] * f[2];
-  omega[0] += factors[1] * torque[0];
-  omega[1] += factors[1] * torque[1];
-  omega[2] += factors[1] * torque[2];
+  const double dtfm = factors[0], dtirotate = factors[1];
+  v[0] += dtfm * f[0];
+  v[1] += dtfm * f[1];
+  v[2] += dtfm * f[2];
+  omega[0] += dtirotate * torque[0];
+  omega[1] += dtirotate * torque[1];
+  omega[2] += dtirotate * torque[2];
+}
+
+inline void copy3(const double *from, double *to)
+{
+  to[0] = from[0];
+  to[1] = from[1];
+  to[2] = from[2];
 }
 
 // The drift of the first half: x += dtv v, with v already kicked.

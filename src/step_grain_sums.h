@@ -12,8 +12,6 @@
 #include "cell_controller.h"
 #include "sphere_verlet.h"
 
-#include <cmath>
-
 namespace isopack {
 
 struct StepGrainSums {
@@ -38,22 +36,6 @@ struct StepGrainSums {
     mass += m;
   }
 };
-
-// 0 for three finite values, else NaN (a - a): summed over grains, 0 exactly when all are finite.
-inline double nonfinite_term(const double *a)
-{
-  return (a[0] - a[0]) + (a[1] - a[1]) + (a[2] - a[2]);
-}
-
-// The largest |a_k| and `largest`, for finite values (the same in any order).
-inline double largest_of(const double *a, double largest)
-{
-  for (int k = 0; k < 3; k++) {
-    const double magnitude = std::fabs(a[k]);
-    largest = magnitude > largest ? magnitude : largest;
-  }
-  return largest;
-}
 
 }    // namespace isopack
 

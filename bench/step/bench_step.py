@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: GPL-2.0-only
 """Tables of bench/bench_step.sh: ns per atom-step of LAMMPS's timer breakdown.
 
-  bench_step.py table LOG_DIR      the stacks side by side (best of the repeats), ratios to ours
+  bench_step.py table LOG_DIR      the stacks side by side (best of the repeats), ratios to ours, and
+                                   the other stacks' to the fused one (ours with integrate yes)
   bench_step.py scaling LOG_DIR    the 1 -> 2 rank efficiency of the replicated state
 
 Logs are named STACK_npRANKS_nATOMS_rREPEAT.log (bench_step.sh writes them so).
@@ -10,8 +11,9 @@ import pathlib
 import re
 import sys
 
-STACKS = ("mindlin", "granular", "history")
+STACKS = ("mindlin", "granular", "history", "fused")
 LABELS = {"mindlin": "gran/hertz/mindlin + press/quasistatic",
+          "fused": "gran/hertz/mindlin + press/quasistatic integrate yes (no nve/sphere)",
           "granular": "granular (hertz/material, mindlin_rescale/force) + press/berendsen",
           "history": "gran/hertz/history + press/berendsen"}
 SECTIONS = ("Pair", "Neigh", "Comm", "Modify", "Output", "Other")
@@ -72,6 +74,14 @@ def table(log_dir):
             ratio = value / best(ours, key) if ours else float("nan")
             cells.append(f"{value:6.1f} | {ratio:5.2f}")
         print(f"| {LABELS[stack]:<68} | {' | '.join(cells)} | {best(runs, 'Comm'):5.1f} |")
+    # the fused stack is ours with the integrator in the cell fix: the other stacks against it
+    fused = next((logs[key] for key in keys if key[0] == "fused"), None)
+    if fused:
+        for stack in ("granular", "history", "mindlin"):
+            runs = next((logs[key] for key in keys if key[0] == stack), None)
+            if runs:
+                ratios = ", ".join(f"{key} {best(runs, key) / best(fused, key):.2f}" for key in ("loop", "Pair", "Modify"))
+                print(f"{stack} / fused: {ratios}")
 
 
 def scaling(log_dir):
