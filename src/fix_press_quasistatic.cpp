@@ -236,7 +236,7 @@ void FixPressQuasistatic::remap_cell(const isopack::CellShape &shape, bool with_
     box_rate[k] = (shape.length[k] - domain->prd[k]) / update->dt;    // LAMMPS: rate of the box lengths
   apply_shape(shape);
   const isopack::AffineRemap remap(old_inverse, old_low, domain->h, domain->boxlo);
-  if (with_first_half_step) first_half_step_and_remap(remap);
+  if (with_first_half_step) first_half_step(&remap);
   else remap_atoms(remap);
   publish_box_rate();
 }

@@ -129,7 +129,7 @@ class FixPressQuasistatic : public Fix {
   class KeywordParser;    // the constructor's keywords (fix_press_quasistatic_settings.cpp)
   void check_integration_style();
   void plan_integration();
-  void first_half_step();
+  void first_half_step(const isopack::AffineRemap *remap);
   void second_half_kick();
   void check_box();
   void check_controls();
@@ -169,7 +169,6 @@ class FixPressQuasistatic : public Fix {
   isopack::CellShape next_cell_shape();
   void remap_cell(const isopack::CellShape &shape, bool with_first_half_step);
   void remap_atoms(const isopack::AffineRemap &remap);
-  void first_half_step_and_remap(const isopack::AffineRemap &remap);
   void publish_box_rate();
   void flip_cell_if_needed();
 };

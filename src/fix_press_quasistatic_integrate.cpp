@@ -95,7 +95,7 @@ void FixPressQuasistatic::plan_integration()
 void FixPressQuasistatic::initial_integrate(int)
 {
   if (fused_remap) remap_cell(next_cell_shape(), true);
-  else first_half_step();
+  else first_half_step(nullptr);
 }
 
 void FixPressQuasistatic::final_integrate()
@@ -103,51 +103,54 @@ void FixPressQuasistatic::final_integrate()
   second_half_kick();
 }
 
-// FixNVESphere::initial_integrate: v += dtfm f, x += dtv v, omega += dtirotate torque.
-void FixPressQuasistatic::first_half_step()
+namespace {
+
+// One pass of FixNVESphere over the atoms, on local copies of each grain's v, omega and x (the
+// compiler keeps them in registers, which it cannot prove safe for the atom arrays). FIRST: the
+// first half (v += dtfm f, x += dtv v, omega += dtirotate torque), then with MORE the remap; else the
+// second half kick, then with MORE the sums.
+template <bool FIRST, bool MORE>
+void verlet_pass(Atom *atom, isopack::SphereKickFactors &kick, double dtv, const isopack::AffineRemap *remap,
+                 isopack::StepGrainSums *sums)
 {
   double *__restrict x = atom->x[0], *__restrict v = atom->v[0], *__restrict omega = atom->omega[0];
   const double *__restrict f = atom->f[0], *__restrict torque = atom->torque[0];
   const double *radius = atom->radius, *rmass = atom->rmass;
   const int nlocal = atom->nlocal;
-  const double dtv = update->dt;
-  kick_factors.start(0.5 * update->dt * force->ftm2v, nlocal);    // FixNVE::init's dtf
+  isopack::StepGrainSums local;    // in registers where the compiler can
   for (int i = 0; i < nlocal; i++) {
-    const double *factors = kick_factors.of(i, rmass[i], radius[i]);
+    const double *factors = kick.of(i, rmass[i], radius[i]);
     double vi[3], wi[3], xi[3];
     isopack::copy3(&v[3 * i], vi);
     isopack::copy3(&omega[3 * i], wi);
-    isopack::copy3(&x[3 * i], xi);
     isopack::half_kick(factors, &f[3 * i], &torque[3 * i], vi, wi);
-    isopack::drift(dtv, vi, xi);
     isopack::copy3(vi, &v[3 * i]);
     isopack::copy3(wi, &omega[3 * i]);
-    isopack::copy3(xi, &x[3 * i]);
+    if (FIRST) {
+      isopack::copy3(&x[3 * i], xi);
+      isopack::drift(dtv, vi, xi);
+      if (MORE) remap->apply(xi);
+      isopack::copy3(xi, &x[3 * i]);
+    } else if (MORE) {
+      local.add_kinetic(rmass[i], vi);
+      local.add_grain(rmass[i], radius[i], vi, wi);
+    }
   }
+  if (!FIRST && MORE) *sums = local;
 }
 
-// The same, each position then carried into the new cell as remap_atoms() does.
-void FixPressQuasistatic::first_half_step_and_remap(const isopack::AffineRemap &remap)
+}    // namespace
+
+// FixNVESphere::initial_integrate, each position then carried into the new cell when remap is given
+// (as remap_atoms() does after it).
+void FixPressQuasistatic::first_half_step(const isopack::AffineRemap *remap)
 {
-  double *__restrict x = atom->x[0], *__restrict v = atom->v[0], *__restrict omega = atom->omega[0];
-  const double *__restrict f = atom->f[0], *__restrict torque = atom->torque[0];
-  const double *radius = atom->radius, *rmass = atom->rmass;
-  const int nlocal = atom->nlocal;
-  const double dtv = update->dt;
-  const isopack::AffineRemap map = remap;
-  kick_factors.start(0.5 * update->dt * force->ftm2v, nlocal);
-  for (int i = 0; i < nlocal; i++) {
-    const double *factors = kick_factors.of(i, rmass[i], radius[i]);
-    double vi[3], wi[3], xi[3];
-    isopack::copy3(&v[3 * i], vi);
-    isopack::copy3(&omega[3 * i], wi);
-    isopack::copy3(&x[3 * i], xi);
-    isopack::half_kick(factors, &f[3 * i], &torque[3 * i], vi, wi);
-    isopack::drift(dtv, vi, xi);
-    map.apply(xi);
-    isopack::copy3(vi, &v[3 * i]);
-    isopack::copy3(wi, &omega[3 * i]);
-    isopack::copy3(xi, &x[3 * i]);
+  kick_factors.start(0.5 * update->dt * force->ftm2v, atom->nlocal);    // FixNVE::init's dtf
+  if (remap) {
+    const isopack::AffineRemap map = *remap;    // a local copy: its members stay in registers
+    verlet_pass<true, true>(atom, kick_factors, update->dt, &map, nullptr);
+  } else {
+    verlet_pass<true, false>(atom, kick_factors, update->dt, nullptr, nullptr);
   }
 }
 
@@ -156,29 +159,13 @@ void FixPressQuasistatic::first_half_step_and_remap(const isopack::AffineRemap &
 // else sums them itself, to name the grains).
 void FixPressQuasistatic::second_half_kick()
 {
-  double *__restrict v = atom->v[0], *__restrict omega = atom->omega[0];
-  const double *__restrict f = atom->f[0], *__restrict torque = atom->torque[0];
-  const double *radius = atom->radius, *rmass = atom->rmass;
-  const int nlocal = atom->nlocal;
-  kick_factors.start(0.5 * update->dt * force->ftm2v, nlocal);
+  kick_factors.start(0.5 * update->dt * force->ftm2v, atom->nlocal);
   if (!fused_sums) {
-    for (int i = 0; i < nlocal; i++)
-      isopack::half_kick(kick_factors.of(i, rmass[i], radius[i]), &f[3 * i], &torque[3 * i], &v[3 * i],
-                         &omega[3 * i]);
+    verlet_pass<false, false>(atom, kick_factors, update->dt, nullptr, nullptr);
     return;
   }
   isopack::StepGrainSums sums;
-  for (int i = 0; i < nlocal; i++) {
-    const double *factors = kick_factors.of(i, rmass[i], radius[i]);
-    double vi[3], wi[3];
-    isopack::copy3(&v[3 * i], vi);
-    isopack::copy3(&omega[3 * i], wi);
-    isopack::half_kick(factors, &f[3 * i], &torque[3 * i], vi, wi);
-    isopack::copy3(vi, &v[3 * i]);
-    isopack::copy3(wi, &omega[3 * i]);
-    sums.add_kinetic(rmass[i], vi);
-    sums.add_grain(rmass[i], radius[i], vi, wi);
-  }
+  verlet_pass<false, true>(atom, kick_factors, update->dt, nullptr, &sums);
   kicked_sums = sums;
   kicked_sums_step = update->ntimestep;
 }
