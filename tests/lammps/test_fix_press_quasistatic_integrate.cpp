@@ -37,14 +37,15 @@ struct Trajectory {
   std::vector<double> outputs;    // the box lengths and tilts, then the fix's scalar and vector
 };
 
-// `before` and `after` the cell fix's line; `integrator` is fix nve/sphere's line or "" (then the
-// cell fix gets integrate yes); `between` runs between two halves of the run.
-Trajectory run_packing(const std::string &before, const std::string &after, bool fused, const std::string &between = "")
+// `before` and `after` the cell fix's line; fused: integrate yes, else fix nve/sphere; `between` runs
+// between two halves of the run; `control` is the cell's.
+Trajectory run_packing(const std::string &before, const std::string &after, bool fused, const std::string &between = "",
+                       const std::string &control = "iso v_P")
 {
   LammpsSession s;
   s.commands(isopack_test::packing_setup(packing()) + "pair_style gran/hertz/mindlin\npair_coeff * * 70e9 0.3 0.3 0.7\n" +
              "variable P equal 1e5*(1.0+1e-3*step/300)\n" + (fused ? "" : "fix nve all nve/sphere\n") + before +
-             "fix cell all press/quasistatic iso v_P" + (fused ? " integrate yes" : "") + "\n" + after);
+             "fix cell all press/quasistatic " + control + (fused ? " integrate yes" : "") + "\n" + after);
   Trajectory r;
   auto record_outputs = [&]() {
     for (const char *box : {"lx", "ly", "lz", "xy", "xz", "yz"}) r.outputs.push_back(s.equal(box));
@@ -106,6 +107,17 @@ TEST(PressQuasistaticIntegrate, FixesBetweenThePassesGiveNveSphereBits)
 {
   const std::string momentum = "fix zero all momentum 1 linear 1 1 1\n", recenter = "fix centre all recenter INIT INIT INIT\n";
   expect_identical(run_packing(momentum, recenter, false), run_packing(momentum, recenter, true));
+}
+
+// A simple shear that tilts the cell past half a side: the flip in pre_exchange comes after the
+// shared pass of the first half step and the remap, as after the separate passes.
+TEST(PressQuasistaticIntegrate, ShearThroughAFlipGivesNveSphereBits)
+{
+  const std::string tilt = "change_box all triclinic\nchange_box all xy final $(0.4995*lx) remap units box\n";
+  const std::string shear = "x v_P y v_P z v_P xy rate 1.0";
+  const Trajectory nve = run_packing(tilt, "", false, "", shear), fused = run_packing(tilt, "", true, "", shear);
+  EXPECT_GT(nve.outputs.back(), 0.0) << "the cell flipped";
+  expect_identical(nve, fused);
 }
 
 TEST(PressQuasistaticIntegrate, DecksItRefuseAreClearErrors)
