@@ -28,7 +28,7 @@ namespace {
 // the sums of the second half kick's pass stay those of the end of the step.
 bool leaves_atoms_at_end_of_step(const Fix *fix)
 {
-  for (const char *style : {"halt", "print", "ave/time", "relax/quasistatic"})
+  for (const char *style : {"halt", "print", "ave/time", "relax/quasistatic", "checkpoint"})
     if (strcmp(fix->style, style) == 0) return true;
   return false;
 }

@@ -270,3 +270,11 @@ def test_a_cycle_is_complete_when_it_is_back_at_its_start_pressure():
     assert cycle_complete(up) == "no: last up at 3.16e+04 Pa"
     assert cycle_complete(up + [{"leg": "down", "P": "10000.0000001"}]) == "yes"
     assert cycle_complete([]) == "no state"
+
+
+def test_an_assembly_alone_that_reached_its_step_limit_is_not_a_cycle_started_from_it():
+    assembled = {"series": "A", "sample": 1, "leg": "assemble", "equilibrated": 0.0, "start_equilibrated": 0.0}
+    cycled = [{"series": "D", "sample": 1, "leg": "assemble", "equilibrated": 0.0, "start_equilibrated": 0.0},
+              {"series": "D", "sample": 1, "leg": "up", "equilibrated": 1.0, "start_equilibrated": 0.0}]
+    assert landmarks.unequilibrated_starts([assembled]) == []
+    assert landmarks.unequilibrated_starts([assembled] + cycled) == ["D-1"]

@@ -31,7 +31,7 @@ from ..io.readers import RUN_RECORD as RECORD, read_run_record
 from ..io.summary import SUMMARY_COLUMNS, read_rows
 
 FORMAT = 1
-OUTPUT_ONLY = {"thermo_every", "checkpoint_every"}    # variables that change no result (fix checkpoint: the same bits)
+OUTPUT_ONLY = {"thermo_every", "checkpoint_every", "integrator"}    # variables that change no result (the same bits)
 PER_SAMPLE = {"dense"}               # a restart of the same sample: compared per job only
 DECKS = ("assemble.lmp", "cycle.lmp", "triaxial.lmp", "oedometric.lmp", "shear.lmp")
 

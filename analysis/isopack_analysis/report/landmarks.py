@@ -115,13 +115,14 @@ def _phi_change(dphi):
 def unequilibrated_starts(rows):
     """The jobs (series-sample) whose cycle started from a state that did not reach equilibrium: rows
     with start_equilibrated 0 (cycle.lmp, start_unequilibrated run), or, in rows written before that
-    column, a state 0 with equilibrated 0 and a cycle after it."""
+    column, a state 0 with equilibrated 0 and a cycle after it. An assembly alone is no cycle (its
+    row carries its own flag as start_equilibrated)."""
     jobs = {}
     for row in rows:
         jobs.setdefault(f"{row['series']}-{row['sample']}", []).append(row)
     found = []
     for name, states in jobs.items():
-        flagged = any(row.get("start_equilibrated") == 0.0 for row in states)
+        flagged = any(row.get("start_equilibrated") == 0.0 and row["leg"] != "assemble" for row in states)
         start = [row for row in states if row["leg"] == "assemble"]
         legacy = bool(start) and start[0].get("equilibrated") != 1.0 and len(states) > 1
         if flagged or legacy:
