@@ -59,14 +59,18 @@ def test_the_dataset_alone_renders_table_one_and_the_cycle_landmarks(dataset, tm
         # a state not equilibrated within the step limit (A-5's assembly) is no state of Table I
         assembled = [row for row in rows if row["series"] == series and row["leg"] == "assemble"
                      and row["equilibrated"] == 1.0]
+        left_out = sum(1 for row in rows if row["series"] == series and row["leg"] == "assemble"
+                       and row["equilibrated"] != 1.0)
+        if not assembled:    # A at 32 000 beads: no row of Table I, and the report says why
+            assert not [line for line in table if line.startswith(f"| {series} | this run |")]
+            assert f"  {series:6}  0 (+{left_out} not equilibrated, left out)" in text.splitlines()
+            continue
         (line,) = [line for line in table if line.startswith(f"| {series} | this run |")]
         cells = [cell.strip() for cell in line.split("|")[1:-1]]
         assert int(cells[2]) == len(assembled)
         phi = float(cells[4].split("±")[0])
         assert phi == pytest.approx(np.mean([row["phi"] for row in assembled]), abs=6e-5)
         assert f"  {series:6} {len(assembled):>2} " in text
-        left_out = sum(1 for row in rows if row["series"] == series and row["leg"] == "assemble"
-                       and row["equilibrated"] != 1.0)
         if left_out:
             (landmark,) = [line for line in text.splitlines() if line.startswith(f"  {series:6} {len(assembled):>2} ")]
             assert landmark.endswith(f"(+{left_out} not equilibrated, left out)")

@@ -22,6 +22,8 @@ def comparison_with_paper(rows):
         equilibrated = [row for row in assembled if row.get("equilibrated") == 1.0]
         if equilibrated:
             lines.append(_assembled_line(name, equilibrated, len(assembled) - len(equilibrated)))
+        elif assembled:    # no row of Table I: say why
+            lines.append(f"  {name:6}  0 (+{len(assembled)} not equilibrated, left out)")
     lines.append("Along the cycle (paper II section III B in brackets):")
     for name in series_names:
         lines.extend(_cycle_lines(name, [row for row in rows if row["series"] == name]))
