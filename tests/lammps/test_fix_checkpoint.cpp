@@ -149,8 +149,9 @@ std::map<std::pair<long, long>, isopack_test::Vec3> tangential_forces(LammpsSess
 }
 
 // The force evaluation at the set-up of a run from the checkpoint advances no history: it gives the
-// tangential forces of the checkpoint's step only if the history written is that step's. LAMMPS's own
-// restart output stores the history copied at the last build, one step or more behind.
+// tangential forces of the checkpoint's step only if the history written is that step's (the history
+// fix copies it from the lists to the atoms in its write_restart; a history of the last build, one step
+// or more behind, would fail here).
 TEST(FixCheckpoint, TheCheckpointHoldsTheContactHistoryOfItsStep)
 {
   moving_packing();
