@@ -2,7 +2,8 @@
 // Batched evaluation of the contact law of contact_law.h, for the inner loop of gran/hertz/mindlin.
 //
 // The pair style gathers the touching pairs into a ContactBatch (records of values, which
-// unpack_batch() turns into arrays) and calls evaluate_batch_kernel(): batch_kernel() is a loop over
+// unpack_batch(), or unpack_batch_uniform() for grains of one radius and one mass, turns into
+// arrays) and calls evaluate_batch_kernel(): batch_kernel() is a loop over
 // the batch that calls the law's stages (contact_law.h: select-based, no early returns), which the
 // compiler inlines and vectorises. The law itself is not written here: this file is the data layout
 // and the choice of instantiation. The scalar path calls the same stages in the same order, so
@@ -57,6 +58,11 @@ struct alignas(64) ContactBatch {
   // only with BatchParameters::contact_outputs
   double nx[BATCH], ny[BATCH], nz[BATCH], overlap[BATCH], distance[BATCH], contact_radius[BATCH],
       normal_force[BATCH];
+  // grains of one radius and one mass (BatchParameters::uniform_grains): ri, rj, mi, mj hold the
+  // batch's constants (set_uniform_grains()), and a contact is its separation record and this one,
+  // 12 values in 6 stores: x and y of v_i - v_j, omega_i, omega_j
+  double motion[BATCH][8];
+  double uniform_radius = NAN, uniform_mass = NAN;    // what ri, rj, mi, mj hold (NaN: per contact)
   // bookkeeping
   int atoms[BATCH][2];    // i, j (written with one 8-byte store)
   double *history_location[BATCH];
@@ -93,6 +99,27 @@ struct alignas(64) ContactBatch {
     store_pair(&grain_j[k][0], load_pair(omega_j));
     store_pair(&grain_j[k][2], DoublePair{omega_j[2], radius_j});
   }
+  // set_contact() for uniform grains: no radii, no masses
+  void set_contact_uniform(int k, double dx, double dy, double dz, const double *v_i, const double *v_j,
+                           const double *omega_i, const double *omega_j)
+  {
+    store_pair(&separation[k][0], DoublePair{dx, dy});
+    store_pair(&separation[k][2], DoublePair{dz, v_i[2] - v_j[2]});
+    store_pair(&motion[k][0], load_pair(v_i) - load_pair(v_j));
+    store_pair(&motion[k][2], load_pair(omega_i));
+    store_pair(&motion[k][4], DoublePair{omega_i[2], omega_j[0]});
+    store_pair(&motion[k][6], load_pair(omega_j + 1));
+  }
+  void set_uniform_grains(double radius, double mass)
+  {
+    if (radius == uniform_radius && mass == uniform_mass) return;
+    for (int k = 0; k < BATCH; k++) {
+      ri[k] = rj[k] = radius;
+      mi[k] = mj[k] = mass;
+    }
+    uniform_radius = radius;
+    uniform_mass = mass;
+  }
   void load_history(int k, const double *from)
   {
     store_pair(&history[k][0], load_pair(from));
@@ -113,6 +140,10 @@ struct BatchParameters {
   // these instead of the per-contact arrays, which the gather then need not fill.
   bool uniform_coefficients;
   double modulus, shear_modulus, friction, damping;
+  // Every grain of one radius and one mass (the paper's beads): the kernel reads them from the batch's
+  // arrays, filled once, and the gather stores no radii and masses (set_contact_uniform()).
+  bool uniform_grains = false;
+  double radius = 0.0, mass = 0.0;
   // The normal, overlap, ... of each contact are for the tallies (energy, stiffness sums) alone: a
   // step without them spares the stores.
   bool contact_outputs;
@@ -130,16 +161,22 @@ inline __attribute__((always_inline)) void unpack_history(ContactBatch *__restri
   }
 }
 
+// The separation record of contact k, which both layouts share (x_i - x_j, then v_i - v_j along z).
+inline __attribute__((always_inline)) void unpack_separation(ContactBatch *__restrict b, int k)
+{
+  const double delx = b->separation[k][0], dely = b->separation[k][1], delz = b->separation[k][2];
+  b->dx[k] = delx;
+  b->dy[k] = dely;
+  b->dz[k] = delz;
+  b->rsq[k] = delx * delx + dely * dely + delz * delz;    // as the pair style's distance test
+  b->dvz[k] = b->separation[k][3];
+}
+
 inline __attribute__((always_inline)) void unpack_batch(ContactBatch *__restrict b, int n)
 {
 #pragma omp simd
   for (int k = 0; k < n; k++) {
-    const double delx = b->separation[k][0], dely = b->separation[k][1], delz = b->separation[k][2];
-    b->dx[k] = delx;
-    b->dy[k] = dely;
-    b->dz[k] = delz;
-    b->rsq[k] = delx * delx + dely * dely + delz * delz;    // as the pair style's distance test
-    b->dvz[k] = b->separation[k][3];
+    unpack_separation(b, k);
     b->dvx[k] = b->velocity_mass[k][0];
     b->dvy[k] = b->velocity_mass[k][1];
     b->mi[k] = b->velocity_mass[k][2];
@@ -152,6 +189,24 @@ inline __attribute__((always_inline)) void unpack_batch(ContactBatch *__restrict
     b->wjy[k] = b->grain_j[k][1];
     b->wjz[k] = b->grain_j[k][2];
     b->rj[k] = b->grain_j[k][3];
+  }
+  b->uniform_radius = b->uniform_mass = NAN;
+  unpack_history(b, n);
+}
+
+inline __attribute__((always_inline)) void unpack_batch_uniform(ContactBatch *__restrict b, int n)
+{
+#pragma omp simd
+  for (int k = 0; k < n; k++) {
+    unpack_separation(b, k);
+    b->dvx[k] = b->motion[k][0];
+    b->dvy[k] = b->motion[k][1];
+    b->wix[k] = b->motion[k][2];
+    b->wiy[k] = b->motion[k][3];
+    b->wiz[k] = b->motion[k][4];
+    b->wjx[k] = b->motion[k][5];
+    b->wjy[k] = b->motion[k][6];
+    b->wjz[k] = b->motion[k][7];
   }
   unpack_history(b, n);
 }
@@ -354,7 +409,12 @@ inline __attribute__((always_inline)) void evaluate_law(ContactBatch *__restrict
 inline __attribute__((always_inline)) void evaluate_batch_kernel(ContactBatch *__restrict b, int n,
                                                                  const BatchParameters &p)
 {
-  unpack_batch(b, n);
+  if (p.uniform_grains) {
+    b->set_uniform_grains(p.radius, p.mass);
+    unpack_batch_uniform(b, n);
+  } else {
+    unpack_batch(b, n);
+  }
   evaluate_law(b, n, p);
   pack_history(b, n);
 }

@@ -18,6 +18,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix.h"
 #include "fix_dummy.h"
 #include "fix_neigh_history.h"
 #include "force.h"
@@ -149,6 +150,11 @@ void PairGranHertzMindlin::init_style()
 
   neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_HISTORY);
   dt = update->dt;
+  // A fix adapt may change radii (and masses) between two builds of the list: the near pairs and the
+  // batched loop's uniform grains assume they change only with the atoms (_near.cpp).
+  near_pairs.radii_may_change = false;
+  for (const Fix *fix : modify->get_fix_list())
+    if (utils::strmatch(fix->style, "^adapt")) near_pairs.radii_may_change = true;
 
   if (!fix_history) {
     auto command = fmt::format("{} all NEIGH_HISTORY {}", HISTORY_FIX_ID, HISTORY_SIZE);
@@ -263,6 +269,8 @@ void *PairGranHertzMindlin::extract(const char *name, int &dim)
   dim = 0;
   if (strcmp(name, "dissipated_energy") == 0) return &local_dissipation;
   if (strcmp(name, "near") == 0) return &near_pairs.enabled;    // a bool: pair_style keyword near
+  // a bool: this rank's atoms were all of one radius and one mass when the near pairs were last made
+  if (strcmp(name, "uniform_grains") == 0) return &near_pairs.uniform_grains;
   return nullptr;
 }
 

@@ -119,6 +119,11 @@ class PairGranHertzMindlin : public Pair {
     const class NeighList *source = nullptr;
     double margin = 0.0;                 // gap below which a pair is kept
     bool enabled = true;                 // pair_style keyword near
+    // Every local and ghost atom of one radius and one mass when made (the batched loop's fast path);
+    // radii and masses change only with the atoms, hence with LAMMPS's list, but under a fix adapt
+    bool uniform_grains = false;
+    double radius = 0.0, mass = 0.0;
+    bool radii_may_change = false;       // a fix adapt is defined: the whole list, radii read each step
     int evaluations = 0;                 // force evaluations since made
   } near_pairs;
 
@@ -134,9 +139,10 @@ class PairGranHertzMindlin : public Pair {
   void compute_scalar(int eflag, const double *gradient, bool affine, bool advance);
   void update_near_pairs();
   void make_near_pairs();
-  template <class Touching> void for_each_touching_pair(Touching &&touching);
+  void note_uniform_grains();
+  template <bool uniform_grains, class Touching> void for_each_touching_pair(Touching &&touching);
   bool uniform_coefficients() const;
-  int gather_touching_pairs(int eflag);
+  template <bool uniform_grains> int gather_touching_pairs(int eflag);
   void flush_batch(int count, int eflag);
   void tally_batch_entry(int k, int eflag);
   void mix_coefficients(int i, int j);

@@ -133,7 +133,11 @@ void PairGranHertzMindlin::compute_batched(int eflag, const double *gradient, bo
   batch_parameters->friction = c.friction;
   batch_parameters->damping = c.damping_ratio;
 
-  const int count = gather_touching_pairs(eflag);
+  update_near_pairs();
+  batch_parameters->uniform_grains = near_pairs.uniform_grains;
+  batch_parameters->radius = near_pairs.radius;
+  batch_parameters->mass = near_pairs.mass;
+  const int count = near_pairs.uniform_grains ? gather_touching_pairs<true>(eflag) : gather_touching_pairs<false>(eflag);
   if (count) flush_batch(count, eflag);
 }
 
@@ -152,8 +156,8 @@ bool PairGranHertzMindlin::uniform_coefficients() const
 }
 
 // Gathers the touching pairs into the batch, evaluating and emptying it whenever it is full;
-// returns the fill left for the last evaluation.
-int PairGranHertzMindlin::gather_touching_pairs(int eflag)
+// returns the fill left for the last evaluation. uniform_grains: no radii and masses to gather.
+template <bool uniform_grains> int PairGranHertzMindlin::gather_touching_pairs(int eflag)
 {
   ContactBatch &b = *batch;
   const double *__restrict vf = atom->v[0];
@@ -163,12 +167,16 @@ int PairGranHertzMindlin::gather_touching_pairs(int eflag)
   const int *type = atom->type;
   const bool uniform = batch_parameters->uniform_coefficients;
   int count = 0;
-  for_each_touching_pair([&](int i, int j, double delx, double dely, double delz, double, double *history) {
+  for_each_touching_pair<uniform_grains>([&](int i, int j, double delx, double dely, double delz, double,
+                                             double *history) {
     const int k = count++;
     b.set_atoms(k, i, j);
     b.history_location[k] = history;
-    b.set_contact(k, delx, dely, delz, &vf[3 * i], &vf[3 * j], &wf[3 * i], &wf[3 * j], radius[i], radius[j], rmass[i],
-                  rmass[j]);
+    if (uniform_grains)
+      b.set_contact_uniform(k, delx, dely, delz, &vf[3 * i], &vf[3 * j], &wf[3 * i], &wf[3 * j]);
+    else
+      b.set_contact(k, delx, dely, delz, &vf[3 * i], &vf[3 * j], &wf[3 * i], &wf[3 * j], radius[i], radius[j],
+                    rmass[i], rmass[j]);
     if (!uniform) {
       const isopack::ContactCoefficients &c = contact_coeffs[type[i]][type[j]];
       b.modulus[k] = c.effective_modulus;

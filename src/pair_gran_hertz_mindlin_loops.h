@@ -18,15 +18,16 @@
 
 namespace LAMMPS_NS {
 
-// Both loops walk the pairs alike: a pair that has come apart loses its history (as in pair
-// granular), so that a later contact starts unloaded.
-template <class Touching>
+// Both loops walk the near pairs (update_near_pairs() first) alike: a pair that has come apart loses
+// its history (as in pair granular), so that a later contact starts unloaded. uniform_grains (only
+// where near_pairs.uniform_grains): the sum of the radii is the same for every pair, and not loaded.
+template <bool uniform_grains, class Touching>
 inline void PairGranHertzMindlin::for_each_touching_pair(Touching &&touching)
 {
-  update_near_pairs();
   // LAMMPS's per-atom 2d arrays are contiguous: a flat pointer spares the row loads.
   const double *__restrict xf = atom->x[0];
   const double *__restrict radius = atom->radius;
+  const double uniform_radius_sum = near_pairs.radius + near_pairs.radius;
   const NearPairs::Pair *__restrict pairs = near_pairs.pairs.data();
   const int npairs = static_cast<int>(near_pairs.pairs.size());
   for (int p = 0; p < npairs; p++) {
@@ -35,7 +36,7 @@ inline void PairGranHertzMindlin::for_each_touching_pair(Touching &&touching)
     const double dely = xf[3 * i + 1] - xf[3 * j + 1];
     const double delz = xf[3 * i + 2] - xf[3 * j + 2];
     const double rsq = delx * delx + dely * dely + delz * delz;
-    const double radsum = radius[i] + radius[j];
+    const double radsum = uniform_grains ? uniform_radius_sum : radius[i] + radius[j];
     int &touch = *pairs[p].touch;
     double *history_values = pairs[p].history;
     if (rsq >= radsum * radsum) {

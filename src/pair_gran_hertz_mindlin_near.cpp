@@ -39,12 +39,13 @@ double largest_coordinate_change_sq(const double *__restrict now, const double *
 // since neighbor->ncalls restarts at each run) or when some atom, local or ghost, has moved by half
 // the margin, so that no pair left out can touch. The margin grows where that happens within a few
 // steps, up to the skin (all of LAMMPS's list, no check), and shrinks where the list lives long.
-// `pair_style ... near no` makes the margin the skin: the walk then covers LAMMPS's whole list.
+// `pair_style ... near no` makes the margin the skin: the walk then covers LAMMPS's whole list. So
+// does a fix adapt: it may change radii between two builds, and the walk then reads them each step.
 void PairGranHertzMindlin::update_near_pairs()
 {
   NearPairs &near = near_pairs;
   const double skin = neighbor->skin;
-  if (!near.enabled) near.margin = skin;
+  if (!near.enabled || near.radii_may_change) near.margin = skin;
   else if (near.margin == 0.0) near.margin = skin / 8.0;
   else if (update->setupflag) near.margin = MIN(MAX(near.margin, skin / 32.0), skin);    // the skin may have changed
   const int coordinates = 3 * (atom->nlocal + atom->nghost);
@@ -89,4 +90,19 @@ void PairGranHertzMindlin::make_near_pairs()
   }
   if (whole_list) near.positions.clear();
   else near.positions.assign(xf, xf + 3 * (atom->nlocal + atom->nghost));
+  note_uniform_grains();
+}
+
+// Whether every local and ghost atom has the radius and mass of the first (exactly: the batched
+// loop then takes them as constants, the same bits).
+void PairGranHertzMindlin::note_uniform_grains()
+{
+  NearPairs &near = near_pairs;
+  const int nall = atom->nlocal + atom->nghost;
+  near.uniform_grains = !near.radii_may_change && nall > 0;
+  if (!near.uniform_grains) return;
+  near.radius = atom->radius[0];
+  near.mass = atom->rmass[0];
+  for (int i = 1; i < nall && near.uniform_grains; i++)
+    near.uniform_grains = atom->radius[i] == near.radius && atom->rmass[i] == near.mass;
 }

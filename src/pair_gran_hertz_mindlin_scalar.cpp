@@ -64,7 +64,9 @@ void PairGranHertzMindlin::compute_scalar(int eflag, const double *gradient, boo
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
 
-  for_each_touching_pair([&](int i, int j, double delx, double dely, double delz, double rsq, double *history_values) {
+  update_near_pairs();
+  for_each_touching_pair<false>([&](int i, int j, double delx, double dely, double delz, double rsq,
+                                    double *history_values) {
     const double distance = std::sqrt(rsq);
     const isopack::Grain grain_i = {{v[i][0], v[i][1], v[i][2]}, {omega[i][0], omega[i][1], omega[i][2]},
                                     radius[i], rmass[i]};

@@ -51,6 +51,23 @@ void two_bead_box(LammpsSession &session, double box, const std::string &bead_1,
                    "set type 1 diameter 1e-3\nset type 1 density 2500\n");
 }
 
+// Positions by atom ID, another per-atom vector (velocities, ...) under the negated IDs, and under 0
+// the pressure and potential energy: what two runs that should be the same bits compare.
+std::map<long, Vec3> end_state(LammpsSession &session, const std::string &second = "v")
+{
+  auto x = session.gather_vec3("x");
+  for (const auto &[id, value] : session.gather_vec3(second)) x[-id] = value;
+  x[0] = {session.equal("press"), session.equal("pe"), 0.0};
+  return x;
+}
+
+// The set-up with `atom_style sphere 1`, whose radii a fix adapt may change.
+std::string dynamic_radii(std::string setup)
+{
+  const std::string style = "atom_style sphere\n";
+  return setup.replace(setup.find(style), style.size(), "atom_style sphere 1\n");
+}
+
 class PairGranHertzMindlin : public ::testing::Test {
  protected:
   void SetUp() override
@@ -298,19 +315,58 @@ TEST_F(PairGranHertzMindlin, NearPairsChangeNothing)
 {
   auto state = [&](const std::string &near) {
     LammpsSession session;
-    session.commands(packing_setup(data) + "neighbor 5e-4 bin\npair_style gran/hertz/mindlin near " + near +
-                     "\n" + GLASS_COEFF + "0.3 0.5\nchange_box all x scale 1.15 y scale 1.15 z scale 1.15 remap\n"
+    session.commands(packing_setup(data) + "neighbor 5e-4 bin\npair_style gran/hertz/mindlin near " + near + "\n" +
+                     GLASS_COEFF + "0.3 0.5\nchange_box all x scale 1.15 y scale 1.15 z scale 1.15 remap\n"
                      "velocity all create 1e18 4928 dist gaussian\n"
                      "fix integrate all nve/sphere\nrun 4000\nneighbor 3e-5 bin\nrun 1000\n");
-    auto x = session.gather_vec3("x");
-    const auto v = session.gather_vec3("v");
-    for (const auto &[id, value] : v) x[-id] = value;    // velocities ride along under negated keys
-    x[0] = {session.equal("press"), session.equal("pe"), 0.0};
-    return x;
+    return end_state(session);
   };
   const auto near = state("yes"), whole = state("no");
   EXPECT_GT(near.at(0)[1], 0.0) << "contacts at the end";
   EXPECT_EQ(max_difference(near, whole), 0.0);
+}
+
+// A fix adapt may change radii between two builds of LAMMPS's list, which the near pairs' margin and
+// the batched loop's uniform grains (one radius and one mass for every atom, taken as constants)
+// assume fixed: with one defined, the walk covers the whole list and reads every radius and mass.
+// Diameters grown by 15 % over a run, through gaps wider than the near pairs' first margin: near yes
+// gives the bits of near no.
+TEST_F(PairGranHertzMindlin, NearPairsFollowTheRadiiOfAFixAdapt)
+{
+  auto state = [&](const std::string &near) {
+    LammpsSession session;
+    session.commands(dynamic_radii(packing_setup(data)) + "neighbor 5e-4 bin\npair_style gran/hertz/mindlin near " +
+                     near + "\n" + GLASS_COEFF + "0.3 0.5\nchange_box all x scale 1.1 y scale 1.1 z scale 1.1 remap\n"
+                     "variable diameter equal 1e-3*(1+0.15*step/3000)\n"
+                     "fix grow all adapt 1 atom diameter v_diameter reset no\n"
+                     "fix integrate all nve/sphere\nrun 3000\n");
+    return end_state(session);
+  };
+  const auto near = state("yes"), whole = state("no");
+  EXPECT_GT(near.at(0)[1], 0.0) << "contacts at the end";
+  EXPECT_EQ(max_difference(near, whole), 0.0);
+}
+
+// Every grain of one radius and one mass (the paper's beads, this packing): the batched loop takes them
+// as constants and gathers no radii and masses; a fix adapt that changes nothing makes it read them
+// grain by grain, with the same bits.
+TEST_F(PairGranHertzMindlin, UniformGrainsTakeTheGeneralBits)
+{
+  auto state = [&](const std::string &adapt, bool expect_uniform) {
+    LammpsSession session;
+    session.commands(dynamic_radii(packing_setup(data)) + pair_commands(0.3, 0.5) + "variable diameter equal 1e-3\n" +
+                     adapt +
+                     "velocity all create 1e16 4928 dist gaussian\nfix integrate all nve/sphere\nrun 2000\n");
+    int dim = 0;
+    const bool *uniform = static_cast<bool *>(session.lmp->force->pair->extract("uniform_grains", dim));
+    EXPECT_NE(uniform, nullptr);
+    if (uniform) EXPECT_EQ(*uniform, expect_uniform) << adapt;
+    return end_state(session, "omega");
+  };
+  const auto uniform = state("", true);
+  const auto general = state("fix same all adapt 1 atom diameter v_diameter\n", false);
+  EXPECT_GT(uniform.at(0)[1], 0.0) << "contacts at the end";
+  EXPECT_EQ(max_difference(uniform, general), 0.0);
 }
 
 TEST_F(PairGranHertzMindlin, OneRankEqualsTwoRanks)

@@ -299,3 +299,76 @@ TEST(ContactBatch, EqualsScalarLawWhicheverPassCaps)
     }
   }
 }
+
+// Grains of one radius and one mass (the paper's beads): the gather stores no radii and masses
+// (set_contact_uniform()) and the kernel reads the batch's constants, with the bits of the general
+// records. The same batch then takes polydisperse grains, and uniform ones again: the constants are
+// filled again after the general records overwrote them.
+TEST(ContactBatch, UniformGrainsGiveTheBitsOfTheGeneralRecords)
+{
+  static ContactBatch general, uniform, polydisperse;
+  const double radius = 0.5e-3, mass = 2500.0 * 4.0 / 3.0 * M_PI * radius * radius * radius;
+  std::mt19937_64 rng(11);
+  Case cases[BATCH], poly_cases[BATCH];
+  for (int k = 0; k < BATCH; k++) {
+    Case &c = cases[k] = random_case(rng, k % 7);
+    const double distance = norm(c.delta);
+    const double overlap = c.grain_i.radius + c.grain_j.radius - distance;
+    c.delta = ((2.0 * radius - overlap) / distance) * c.delta;
+    c.grain_i.radius = c.grain_j.radius = radius;
+    c.grain_i.mass = c.grain_j.mass = mass;
+    poly_cases[k] = random_case(rng, k % 7);
+  }
+  auto set_uniform_records = [&](ContactBatch &batch) {
+    for (int k = 0; k < BATCH; k++) {
+      const Case &c = cases[k];
+      set_case(batch, k, c);    // the general records too, then made unreadable
+      const double v_i[3] = {c.grain_i.velocity.x, c.grain_i.velocity.y, c.grain_i.velocity.z};
+      const double v_j[3] = {c.grain_j.velocity.x, c.grain_j.velocity.y, c.grain_j.velocity.z};
+      const double w_i[3] = {c.grain_i.spin.x, c.grain_i.spin.y, c.grain_i.spin.z};
+      const double w_j[3] = {c.grain_j.spin.x, c.grain_j.spin.y, c.grain_j.spin.z};
+      for (int m = 0; m < 4; m++) batch.velocity_mass[k][m] = batch.grain_i[k][m] = batch.grain_j[k][m] = NAN;
+      batch.set_contact_uniform(k, c.delta.x, c.delta.y, c.delta.z, v_i, v_j, w_i, w_j);
+    }
+  };
+  BatchParameters parameters{};
+  parameters.dt = 5e-8;
+  parameters.rescale = true;
+  parameters.contact_outputs = true;
+  for (int k = 0; k < BATCH; k++) set_case(general, k, cases[k]);
+  evaluate_batch_kernel(&general, BATCH, parameters);
+  for (int k = 0; k < BATCH; k++) set_case(polydisperse, k, poly_cases[k]);
+  evaluate_batch_kernel(&polydisperse, BATCH, parameters);
+
+  BatchParameters uniform_parameters = parameters;
+  uniform_parameters.uniform_grains = true;
+  uniform_parameters.radius = radius;
+  uniform_parameters.mass = mass;
+  auto expect_same = [&](const ContactBatch &seen, const ContactBatch &expected, const char *what) {
+    for (int k = 0; k < BATCH; k++) {
+      SCOPED_TRACE(std::string(what) + ", contact " + std::to_string(k));
+      const double values[] = {seen.fx[k],  seen.fy[k],  seen.fz[k],  seen.tix[k], seen.tiy[k], seen.tiz[k],
+                               seen.tjx[k], seen.tjy[k], seen.tjz[k], seen.overlap[k], seen.normal_force[k],
+                               seen.contact_radius[k]};
+      const double wanted[] = {expected.fx[k],  expected.fy[k],  expected.fz[k],  expected.tix[k],
+                               expected.tiy[k], expected.tiz[k], expected.tjx[k], expected.tjy[k],
+                               expected.tjz[k], expected.overlap[k], expected.normal_force[k],
+                               expected.contact_radius[k]};
+      for (int m = 0; m < 12; m++) EXPECT_EQ(values[m], wanted[m]) << "value " << m;
+      for (int m = 0; m < 4; m++) EXPECT_EQ(seen.history[k][m], expected.history[k][m]);
+    }
+  };
+  set_uniform_records(uniform);
+  evaluate_batch_kernel(&uniform, BATCH, uniform_parameters);
+  expect_same(uniform, general, "uniform");
+  EXPECT_EQ(uniform.ri[BATCH - 1], radius);
+  EXPECT_EQ(uniform.mj[0], mass);
+
+  for (int k = 0; k < BATCH; k++) set_case(uniform, k, poly_cases[k]);
+  evaluate_batch_kernel(&uniform, BATCH, parameters);
+  expect_same(uniform, polydisperse, "polydisperse after uniform");
+
+  set_uniform_records(uniform);
+  evaluate_batch_kernel(&uniform, BATCH, uniform_parameters);
+  expect_same(uniform, general, "uniform again");
+}
