@@ -222,12 +222,14 @@ void PairGranHertzMindlin::compute(int eflag, int vflag)
   // The batch kernel knows neither contact records nor the dissipation tally, and it always
   // advances the history: the set-up evaluation and those runs keep the scalar law.
   coincident[0] = coincident[1] = 0;
+  sum_contact_virial = vflag_fdotr != 0;
+  contact_virial.clear();
   if (advance && !recording && !options.track_dissipation) compute_batched(eflag, gradient, affine);
   else compute_scalar(eflag, gradient, affine, advance);
   check_coincident();
 
   pvector[0] = local_dissipation;
-  if (vflag_fdotr) virial_fdotr_compute();
+  if (vflag_fdotr) contact_virial.add_to(virial);
 }
 
 void PairGranHertzMindlin::note_coincident(int i, int j)

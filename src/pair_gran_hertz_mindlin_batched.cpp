@@ -47,6 +47,34 @@ void stiffness_terms(const ContactBatch *__restrict b, int count, double (*__res
   }
 }
 
+// The batch's contacts into the lanes of the contacts' virial (PairGranHertzMindlin::ContactVirial):
+// contact k into lane k % 8, which is the lane of the scalar loop, since every batch but the last is
+// 64 contacts; whole groups of 8 in a loop the compiler vectorises, the rest one by one.
+ISOPACK_BATCH_CLONES
+void add_batch_virial(const ContactBatch *__restrict b, int count, double (*__restrict lanes)[8])
+{
+  // the lanes in registers through the loop (six vectors of 8 with AVX-512)
+  double sums[6][8];
+  for (int m = 0; m < 6; m++)
+    for (int lane = 0; lane < 8; lane++) sums[m][lane] = lanes[m][lane];
+  auto add = [&sums, b](int lane, int k) {
+    sums[0][lane] += b->dx[k] * b->fx[k];
+    sums[1][lane] += b->dy[k] * b->fy[k];
+    sums[2][lane] += b->dz[k] * b->fz[k];
+    sums[3][lane] += b->dx[k] * b->fy[k];
+    sums[4][lane] += b->dx[k] * b->fz[k];
+    sums[5][lane] += b->dy[k] * b->fz[k];
+  };
+  const int whole = count - count % 8;
+  for (int group = 0; group < whole; group += 8) {
+#pragma omp simd
+    for (int lane = 0; lane < 8; lane++) add(lane, group + lane);
+  }
+  for (int k = whole; k < count; k++) add(k - whole, k);
+  for (int m = 0; m < 6; m++)
+    for (int lane = 0; lane < 8; lane++) lanes[m][lane] = sums[m][lane];
+}
+
 // Forces, torques and history of a batch to the atoms and the contacts, in gather order. A free
 // function with restrict pointers and no calls: the compiler need not reload the batch after every
 // store to f. The pairs of one atom i follow each other (LAMMPS's half list is by i): its force and
@@ -207,6 +235,10 @@ void PairGranHertzMindlin::flush_batch(int count, int eflag)
   } else {
     scatter_batch<false>(&b, count, atom->f[0], atom->torque[0], atom->nlocal, force->newton_pair, nullptr, nullptr,
                          atom->tag);
+  }
+  if (sum_contact_virial) {
+    add_batch_virial(&b, count, contact_virial.lanes);
+    contact_virial.contacts += count;
   }
   if (evflag)
     for (int k = 0; k < count; k++) tally_batch_entry(k, eflag);

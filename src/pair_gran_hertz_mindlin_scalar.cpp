@@ -88,6 +88,7 @@ void PairGranHertzMindlin::compute_scalar(int eflag, const double *gradient, boo
     const double torque_on_j[3] = {loads.torque_on_j.x, loads.torque_on_j.y, loads.torque_on_j.z};
     add_pair_loads(atom->f[0], atom->torque[0], i, j, newton_pair || j < nlocal, force_on_i, torque_on_i,
                    torque_on_j);
+    if (sum_contact_virial) contact_virial.add(delx, dely, delz, total.x, total.y, total.z);
 
     const bool counted = newton_pair || j < nlocal || tag[i] < tag[j];
     if (sum_stiffness && counted) {

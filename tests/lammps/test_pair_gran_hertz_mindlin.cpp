@@ -307,6 +307,53 @@ TEST_F(PairGranHertzMindlin, NewtonOnEqualsNewtonOff)
   EXPECT_NEAR(on.at(-1)[1] / off.at(-1)[1], 1.0, 1e-9);
 }
 
+// With newton on the style sums the global virial over its contacts, in lanes (ContactVirial), where
+// LAMMPS would take F.r over the atoms; with newton off LAMMPS tallies it pair by pair. The same
+// pressure tensor to round-off, from the set-up evaluation (the scalar loop) and after 300 steps (the
+// batched loop) of the same state.
+TEST_F(PairGranHertzMindlin, ContactVirialIsThePairwiseVirial)
+{
+  auto pressure_tensor = [&](const std::string &newton) {
+    LammpsSession session;
+    session.commands(packing_setup(data, newton) + pair_commands(0.3, 0.5) + "run 0\n");
+    std::vector<double> tensor;
+    for (const char *component : {"pxx", "pyy", "pzz", "pxy", "pxz", "pyz"}) tensor.push_back(session.equal(component));
+    session.commands("fix integrate all nve/sphere\nrun 300\n");
+    for (const char *component : {"pxx", "pyy", "pzz", "pxy", "pxz", "pyz"}) tensor.push_back(session.equal(component));
+    return tensor;
+  };
+  const auto on = pressure_tensor("on"), off = pressure_tensor("off");
+  const double scale = std::fabs(on[0]);
+  ASSERT_GT(scale, 0.0);
+  for (int k = 0; k < 6; k++) EXPECT_NEAR(on[k], off[k], 1e-13 * scale) << "component " << k << " at set-up";
+  for (int k = 6; k < 12; k++) EXPECT_NEAR(on[k], off[k], 1e-9 * scale) << "component " << k - 6 << " after 300 steps";
+}
+
+// The scalar loop and the batched one sum the virial alike: a run whose every step records its
+// contacts (the scalar loop) and one that records only at set-up and at its end (the batched loop
+// between), under the cell fix, have the same pressure tensor to the last bit at the steps between
+// (fix vector keeps it; the cell would not carry a last bit of the pressure into the positions).
+TEST_F(PairGranHertzMindlin, ContactVirialHasTheBitsOfBothLoops)
+{
+  auto state = [&](const std::string &sampling) {
+    LammpsSession session;
+    session.commands(packing_setup(data) + pair_commands(0.3, 0.5) + "compute p all packing\n" + sampling +
+                     "fix integrate all nve/sphere\nrun 0\n");
+    session.commands("fix cell all press/quasistatic iso " + number(0.98 * session.equal("press")) +
+                     "\nfix pressures all vector 100 c_thermo_press[1] c_thermo_press[4] c_thermo_press[6]\n"
+                     "run 500\n");
+    auto x = end_state(session);
+    for (int row = 1; row <= 5; row++)
+      x[-100000 - row] = {session.equal("f_pressures[" + std::to_string(row) + "][1]"),
+                          session.equal("f_pressures[" + std::to_string(row) + "][2]"),
+                          session.equal("f_pressures[" + std::to_string(row) + "][3]")};
+    return x;
+  };
+  const auto every_step = state("fix sample all ave/time 1 1 1 c_p[2]\n"), batched = state("");
+  EXPECT_NE(every_step.at(0)[0], 0.0);
+  EXPECT_EQ(max_difference(every_step, batched), 0.0);
+}
+
 // The near-pair walk (default) against LAMMPS's whole list (near no): the same bits. A skin of half a
 // diameter puts the second neighbours of the FCC packing in LAMMPS's list but not among the near
 // pairs; fast grains (about 2 m/s) open and close contacts and make the near pairs be made again by
