@@ -19,6 +19,7 @@ PairStyle(gran/hertz/mindlin,PairGranHertzMindlin);
 
 #include "contact_law.h"
 #include "contact_record.h"
+#include "contact_virial.h"
 
 #include <memory>
 #include <string>
@@ -127,43 +128,9 @@ class PairGranHertzMindlin : public Pair {
     int evaluations = 0;                 // force evaluations since made
   } near_pairs;
 
-  // The pair's part of the global virial (xx, yy, zz, xy, xz, yz of Σ r_ij f_ij, as ev_tally_xyz sums
-  // it with newton on). Where LAMMPS asks for its F.r virial (vflag_fdotr, newton on) the style sums it
-  // over the contacts instead of Pair's virial_fdotr_compute(), a pass over every local and ghost
-  // atom: in 8 lanes, contact c of the evaluation into lane c % 8, so that the batched loop adds a
-  // batch in a loop the compiler vectorises and the scalar loop, contact by contact, gets the same
-  // bits; the lanes are then added in one order (add_to()).
-  struct ContactVirial {
-    static constexpr int VIRIAL_LANES = 8;
-    double lanes[6][VIRIAL_LANES];
-    int contacts;    // so far in this evaluation: the lane of the next
-    void clear()
-    {
-      for (auto &component : lanes)
-        for (double &lane : component) lane = 0.0;
-      contacts = 0;
-    }
-    void add(double delx, double dely, double delz, double fx, double fy, double fz)
-    {
-      const int lane = contacts++ % VIRIAL_LANES;
-      lanes[0][lane] += delx * fx;
-      lanes[1][lane] += dely * fy;
-      lanes[2][lane] += delz * fz;
-      lanes[3][lane] += delx * fy;
-      lanes[4][lane] += delx * fz;
-      lanes[5][lane] += dely * fz;
-    }
-    void add_to(double *virial) const
-    {
-      for (int m = 0; m < 6; m++) {
-        double sum = 0.0;
-        for (int lane = 0; lane < VIRIAL_LANES; lane++) sum += lanes[m][lane];
-        virial[m] += sum;
-      }
-    }
-  };
+  // the global virial, summed over the contacts where LAMMPS asks for its F.r sum (contact_virial.h)
   bool sum_contact_virial = false;
-  ContactVirial contact_virial;
+  isopack::ContactVirial contact_virial;
   tagint coincident[2] = {0, 0};    // the first pair of grains at distance 0 in this evaluation (tags)
 
   static std::string coefficient_problem(double youngs, double poisson, double mu, double zeta);

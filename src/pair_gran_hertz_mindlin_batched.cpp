@@ -47,32 +47,29 @@ void stiffness_terms(const ContactBatch *__restrict b, int count, double (*__res
   }
 }
 
-// The batch's contacts into the lanes of the contacts' virial (PairGranHertzMindlin::ContactVirial):
-// contact k into lane k % 8, which is the lane of the scalar loop, since every batch but the last is
-// 64 contacts; whole groups of 8 in a loop the compiler vectorises, the rest one by one.
+// The batch's contacts into the lanes of the contacts' virial (contact_virial.h): contact k into lane
+// k % 8, which is the lane of the scalar loop, since every batch but the last is 64 contacts; whole
+// groups of 8 in a loop the compiler vectorises, the lanes in registers through it, the rest one by one.
 ISOPACK_BATCH_CLONES
-void add_batch_virial(const ContactBatch *__restrict b, int count, double (*__restrict lanes)[8])
+void add_batch_virial(const ContactBatch *__restrict b, int count, isopack::ContactVirial &virial)
 {
-  // the lanes in registers through the loop (six vectors of 8 with AVX-512)
-  double sums[6][8];
+  constexpr int LANES = isopack::ContactVirial::LANES;
+  static_assert(BATCH % LANES == 0, "a full batch must end on the last lane");
+  double sums[6][LANES];
   for (int m = 0; m < 6; m++)
-    for (int lane = 0; lane < 8; lane++) sums[m][lane] = lanes[m][lane];
+    for (int lane = 0; lane < LANES; lane++) sums[m][lane] = virial.lanes[m][lane];
   auto add = [&sums, b](int lane, int k) {
-    sums[0][lane] += b->dx[k] * b->fx[k];
-    sums[1][lane] += b->dy[k] * b->fy[k];
-    sums[2][lane] += b->dz[k] * b->fz[k];
-    sums[3][lane] += b->dx[k] * b->fy[k];
-    sums[4][lane] += b->dx[k] * b->fz[k];
-    sums[5][lane] += b->dy[k] * b->fz[k];
+    isopack::ContactVirial::add_terms(sums, lane, b->dx[k], b->dy[k], b->dz[k], b->fx[k], b->fy[k], b->fz[k]);
   };
-  const int whole = count - count % 8;
-  for (int group = 0; group < whole; group += 8) {
+  const int whole = count - count % LANES;
+  for (int group = 0; group < whole; group += LANES) {
 #pragma omp simd
-    for (int lane = 0; lane < 8; lane++) add(lane, group + lane);
+    for (int lane = 0; lane < LANES; lane++) add(lane, group + lane);
   }
   for (int k = whole; k < count; k++) add(k - whole, k);
   for (int m = 0; m < 6; m++)
-    for (int lane = 0; lane < 8; lane++) lanes[m][lane] = sums[m][lane];
+    for (int lane = 0; lane < LANES; lane++) virial.lanes[m][lane] = sums[m][lane];
+  virial.contacts += count;
 }
 
 // Forces, torques and history of a batch to the atoms and the contacts, in gather order. A free
@@ -236,10 +233,7 @@ void PairGranHertzMindlin::flush_batch(int count, int eflag)
     scatter_batch<false>(&b, count, atom->f[0], atom->torque[0], atom->nlocal, force->newton_pair, nullptr, nullptr,
                          atom->tag);
   }
-  if (sum_contact_virial) {
-    add_batch_virial(&b, count, contact_virial.lanes);
-    contact_virial.contacts += count;
-  }
+  if (sum_contact_virial) add_batch_virial(&b, count, contact_virial);
   if (evflag)
     for (int k = 0; k < count; k++) tally_batch_entry(k, eflag);
 }
