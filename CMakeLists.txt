@@ -54,7 +54,7 @@ set(ISOPACK_PAIR_SOURCES
   src/pair_gran_hertz_mindlin_coefficients.cpp src/pair_gran_hertz_mindlin_near.cpp
   src/pair_gran_hertz_mindlin_scalar.cpp)
 set(ISOPACK_STYLE_SOURCES ${ISOPACK_PAIR_SOURCES}
-  src/fix_checkpoint.cpp
+  src/fix_checkpoint.cpp src/fix_neigh_history_gran_hertz_mindlin.cpp
   src/check_variables.cpp src/state_files.cpp src/compute_contact_local.cpp src/compute_contact_fabric.cpp src/compute_packing.cpp
   src/compute_structure_factor.cpp src/force_carrying_contacts.cpp
   src/fix_press_quasistatic.cpp src/fix_press_quasistatic_measure.cpp src/fix_press_quasistatic_settings.cpp

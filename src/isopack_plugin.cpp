@@ -15,6 +15,7 @@
 #include "compute_packing.h"
 #include "compute_structure_factor.h"
 #include "fix_checkpoint.h"
+#include "fix_neigh_history_gran_hertz_mindlin.h"
 #include "fix_press_quasistatic.h"
 #include "fix_relax_quasistatic.h"
 #include "pair_gran_hertz_mindlin.h"
@@ -73,6 +74,8 @@ std::vector<StyleEntry> isopack_styles()
        (void *) &create_style<Fix, FixRelaxQuasistatic>},
       {"fix", "checkpoint", "a restart file every N steps, replaced whole, at a neighbour-list build (the same bits as without it)",
        (void *) &create_style<Fix, FixCheckpoint>},
+      {"fix", FixNeighHistoryGranHertzMindlin::STYLE, "internal: the contact history of gran/hertz/mindlin, held by the pair style between builds",
+       (void *) &create_style<Fix, FixNeighHistoryGranHertzMindlin>},
       {"command", "check_variables", "checks the -var variables of a deck against lammps-inputs/variables.tsv",
        (void *) &create_command<CheckVariables>},
       {"command", "state_files", "writes a state's manifest and row whole, and checks a state before it is resumed",

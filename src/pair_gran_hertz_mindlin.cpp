@@ -20,7 +20,7 @@
 #include "error.h"
 #include "fix.h"
 #include "fix_dummy.h"
-#include "fix_neigh_history.h"
+#include "fix_neigh_history_gran_hertz_mindlin.h"
 #include "force.h"
 #include "modify.h"
 #include "neighbor.h"
@@ -157,7 +157,7 @@ void PairGranHertzMindlin::init_style()
     if (utils::strmatch(fix->style, "^adapt")) near_pairs.radii_may_change = true;
 
   if (!fix_history) {
-    auto command = fmt::format("{} all NEIGH_HISTORY {}", HISTORY_FIX_ID, HISTORY_SIZE);
+    auto command = fmt::format("{} all {} {}", HISTORY_FIX_ID, FixNeighHistoryGranHertzMindlin::STYLE, HISTORY_SIZE);
     fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(HISTORY_DUMMY_ID, command, 1));
     fix_history->pair = this;
   }
@@ -278,6 +278,10 @@ void *PairGranHertzMindlin::extract(const char *name, int &dim)
 
 double PairGranHertzMindlin::memory_usage()
 {
-  return static_cast<double>(records.capacity() * sizeof(isopack::ContactRecord));
+  const NearPairs &near = near_pairs;
+  const size_t near_bytes = near.pairs.capacity() * sizeof(NearPairs::Pair) + near.touch.capacity() * sizeof(int) +
+      near.history.capacity() * sizeof(double) + near.slots.capacity() * sizeof(NearPairs::Slot) +
+      near.positions.capacity() * sizeof(double);
+  return static_cast<double>(records.capacity() * sizeof(isopack::ContactRecord) + near_bytes);
 }
 

@@ -108,14 +108,22 @@ class PairGranHertzMindlin : public Pair {
   std::unique_ptr<isopack::BatchParameters> batch_parameters;
   // The pairs of the neighbour list that may touch, flattened (update_near_pairs()).
   struct NearPairs {
-    // the atoms, and their contact flag and history in fix NEIGH_HISTORY's arrays (which it remakes only
-    // after LAMMPS has rebuilt its list, and then so are these); one array: few base registers in the walk
+    // The atoms of each pair; its contact flag and history are held here, in the same order, from
+    // when the pairs are made until hand_back_history() copies them to their slots in fix
+    // NEIGH_HISTORY's pages: the walk reads and writes dense arrays, in order, and not those pages,
+    // which also hold every pair of LAMMPS's list that is not near (0.8 ns per atom-step, bench/README.md).
     struct Pair {
       int i, j;
+    };
+    struct Slot {
       int *touch;
       double *history;
     };
     std::vector<Pair> pairs;
+    std::vector<int> touch;
+    std::vector<double> history;         // HISTORY_SIZE per pair
+    std::vector<Slot> slots;
+    bool holding = false;                // touch and history are newer than their slots
     std::vector<double> positions;       // of the local and ghost atoms when made (unless the whole list)
     const class NeighList *source = nullptr;
     double margin = 0.0;                 // gap below which a pair is kept
@@ -142,7 +150,15 @@ class PairGranHertzMindlin : public Pair {
   void compute_batched(int eflag, const double *gradient, bool affine);
   void compute_scalar(int eflag, const double *gradient, bool affine, bool advance);
   void update_near_pairs();
-  void make_near_pairs();
+  void make_near_pairs(bool list_rebuilt);
+
+ public:
+  // The near pairs' contact flags and history to fix NEIGH_HISTORY's arrays, which LAMMPS's list
+  // may then replace: the pairs are made again at the next evaluation. The history fix
+  // (fix_neigh_history_gran_hertz_mindlin.h) calls it before it reads them.
+  void hand_back_history();
+
+ protected:
   void note_uniform_grains();
   template <bool uniform_grains, class Touching> void for_each_touching_pair(Touching &&touching);
   bool uniform_coefficients() const;

@@ -29,6 +29,8 @@ inline void PairGranHertzMindlin::for_each_touching_pair(Touching &&touching)
   const double *__restrict radius = atom->radius;
   const double uniform_radius_sum = near_pairs.radius + near_pairs.radius;
   const NearPairs::Pair *__restrict pairs = near_pairs.pairs.data();
+  int *__restrict touches = near_pairs.touch.data();
+  double *__restrict histories = near_pairs.history.data();
   const int npairs = static_cast<int>(near_pairs.pairs.size());
   for (int p = 0; p < npairs; p++) {
     const int i = pairs[p].i, j = pairs[p].j;
@@ -37,8 +39,8 @@ inline void PairGranHertzMindlin::for_each_touching_pair(Touching &&touching)
     const double delz = xf[3 * i + 2] - xf[3 * j + 2];
     const double rsq = delx * delx + dely * dely + delz * delz;
     const double radsum = uniform_grains ? uniform_radius_sum : radius[i] + radius[j];
-    int &touch = *pairs[p].touch;
-    double *history_values = pairs[p].history;
+    int &touch = touches[p];
+    double *history_values = histories + HISTORY_SIZE * p;
     if (rsq >= radsum * radsum) {
       if (touch) {
         touch = 0;

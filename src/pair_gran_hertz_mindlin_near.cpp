@@ -58,15 +58,23 @@ void PairGranHertzMindlin::update_near_pairs()
     return;
   if (!list_rebuilt && near.evaluations < 25) near.margin = MIN(2.0 * near.margin, skin);
   else if (near.evaluations > 1000) near.margin = MAX(0.5 * near.margin, skin / 32.0);
-  make_near_pairs();
+  make_near_pairs(list_rebuilt);
 }
 
-void PairGranHertzMindlin::make_near_pairs()
+// list_rebuilt: LAMMPS has made its list (or may have) since these pairs were made; fix
+// NEIGH_HISTORY's pre_exchange() has then had their history (hand_back_history()), and their slots
+// are gone.
+void PairGranHertzMindlin::make_near_pairs(bool list_rebuilt)
 {
   NearPairs &near = near_pairs;
+  if (!list_rebuilt) hand_back_history();
+  near.holding = false;
   near.source = list;
   near.evaluations = 0;
   near.pairs.clear();
+  near.touch.clear();
+  near.history.clear();
+  near.slots.clear();
   const bool whole_list = near.margin >= neighbor->skin;
   const double *xf = atom->x[0];
   const double *radius = atom->radius;
@@ -80,7 +88,12 @@ void PairGranHertzMindlin::make_near_pairs()
       const double delz = xf[3 * i + 2] - xf[3 * j + 2];
       const double reach = radius[i] + radius[j] + near.margin;
       if (whole_list || delx * delx + dely * dely + delz * delz < reach * reach) {
-        near.pairs.push_back({i, j, &fix_history->firstflag[i][jj], &fix_history->firstvalue[i][HISTORY_SIZE * jj]});
+        int *touch = &fix_history->firstflag[i][jj];
+        double *history = &fix_history->firstvalue[i][HISTORY_SIZE * jj];
+        near.pairs.push_back({i, j});
+        near.touch.push_back(*touch);
+        near.history.insert(near.history.end(), history, history + HISTORY_SIZE);
+        near.slots.push_back({touch, history});
       } else if (fix_history->firstflag[i][jj]) {
         // apart by more than the margin: as the walk would, it comes apart
         fix_history->firstflag[i][jj] = 0;
@@ -88,9 +101,23 @@ void PairGranHertzMindlin::make_near_pairs()
       }
     }
   }
+  near.holding = true;
   if (whole_list) near.positions.clear();
   else near.positions.assign(xf, xf + 3 * (atom->nlocal + atom->nghost));
   note_uniform_grains();
+}
+
+void PairGranHertzMindlin::hand_back_history()
+{
+  NearPairs &near = near_pairs;
+  if (!near.holding) return;
+  const int npairs = static_cast<int>(near.pairs.size());
+  for (int p = 0; p < npairs; p++) {
+    *near.slots[p].touch = near.touch[p];
+    for (int m = 0; m < HISTORY_SIZE; m++) near.slots[p].history[m] = near.history[HISTORY_SIZE * p + m];
+  }
+  near.holding = false;
+  near.source = nullptr;    // made again at the next evaluation: LAMMPS may rebuild its list now
 }
 
 // Whether every local and ghost atom has the radius and mass of the first (exactly: the batched
