@@ -10,7 +10,8 @@
 #   AB_STEPS=3000 AB_REPEATS=6 AB_RANKS=2 bench/pair/ab_plugins.sh PLUGIN_DIR...
 # AB_BENCH=step: the whole quasistatic step instead (bench/bench_step.sh's state and IsoPack stack:
 # gran/hertz/mindlin + nve/sphere + press/quasistatic at 100 kPa; no packing to make first); prints
-# the loop, Pair and Modify in ns per atom-step.
+# the loop, Pair and Modify in ns per atom-step. AB_STACK=fused: the cell fix's own integrator
+# (bench/step/stack_fused.lmp) instead of fix nve/sphere.
 # A PLUGIN_DIR holds isopackplugin.so: build/plugin, a copy of it, or a build configured with
 #   cmake -S . -B build-avx2 -DCMAKE_CXX_FLAGS="-DISOPACK_NO_BATCH_CLONES -march=x86-64-v3" ...
 # (one clone only: -march=x86-64 for SSE2, x86-64-v3 for AVX2, x86-64-v4 for AVX-512).
@@ -41,7 +42,7 @@ if [ "$BENCH" = step ]; then
   gzip -dc "$ROOT/bench/step/jammed_4000.data.gz" > "$data"
   deck=$ROOT/bench/step/run_step.lmp
   # as bench/bench_step.sh
-  vars=(-var data "$data" -var steps "$STEPS" -var stack_file "$ROOT/bench/step/stack_mindlin.lmp" -var replicate 1
+  vars=(-var data "$data" -var steps "$STEPS" -var stack_file "$ROOT/bench/step/stack_${AB_STACK:-mindlin}.lmp" -var replicate 1
         -var pressure 1e5 -var dt 2.2534e-7 -var timer_mode full)
 else
   OUT=$ISOPACK_BUILD_DIR/bench-pair
