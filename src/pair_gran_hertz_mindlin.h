@@ -111,7 +111,7 @@ class PairGranHertzMindlin : public Pair {
     // The atoms of each pair; its contact flag and history are held here, in the same order, from
     // when the pairs are made until hand_back_history() copies them to their slots in fix
     // NEIGH_HISTORY's pages: the walk reads and writes dense arrays, in order, and not those pages,
-    // which also hold every pair of LAMMPS's list that is not near (0.8 ns per atom-step, bench/README.md).
+    // which also hold every pair of LAMMPS's list that is not near (0.9 ns per atom-step, bench/README.md, round 6).
     struct Pair {
       int i, j;
     };

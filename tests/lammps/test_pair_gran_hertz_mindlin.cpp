@@ -6,6 +6,8 @@
 
 #include "contact_law.h"
 #include "pair_gran_hertz_mindlin.h"
+#include "fix.h"
+#include "modify.h"
 #include "force.h"
 #include "pair.h"
 #include "neighbor.h"
@@ -14,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <typeinfo>
 #include <gtest/gtest.h>
 #include <vector>
 
@@ -692,6 +695,21 @@ TEST_F(PairGranHertzMindlin, RestartKeepsNear)
     session.commands(std::string(RESTARTED_SETUP) + "run 100\n");
     EXPECT_LT(relative_difference(uninterrupted, session.gather_vec3("f")), 1e-10) << "near " << near;
   }
+}
+
+// The history fix is IsoPack's subclass (the near pairs hand their history back through its
+// pre_exchange), but reports LAMMPS's style NEIGH_HISTORY, by which a restart file's per-atom history
+// is matched to it: restart files written before the subclass, or by LAMMPS's own fix, still read.
+TEST_F(PairGranHertzMindlin, HistoryFixIsTheSubclassUnderNeighHistorysStyle)
+{
+  LammpsSession session;
+  session.commands(packing_setup(data) + pair_commands(0.3, 0.0, "") + "run 0 post no\n");
+  const LAMMPS_NS::Fix *history = session.lmp->modify->get_fix_by_id("ISOPACK_HERTZ_MINDLIN_HISTORY");
+  ASSERT_NE(history, nullptr);
+  EXPECT_STREQ(history->style, "NEIGH_HISTORY");
+  // its dynamic type, by name: the test binary does not link the plugin's classes
+  EXPECT_NE(std::string(typeid(*history).name()).find("FixNeighHistoryGranHertzMindlin"), std::string::npos)
+      << typeid(*history).name();
 }
 
 // Coefficients read from a restart file are checked as pair_coeff's are: a NaN nu passed before.
